@@ -1,0 +1,4 @@
+//! The `spinal` command line; all logic lives in the library crates.
+fn main() {
+    std::process::exit(0);
+}
