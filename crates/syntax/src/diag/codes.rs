@@ -71,5 +71,12 @@ codes! {
     // E04xx: body bindings
     // E05xx: includes and expansion
     // E07xx: AnimatLab import
+    IMPORT_MALFORMED = "E0701", "an imported file is not well-formed XML";
+    IMPORT_LIMIT = "E0702", "an imported file exceeds a size, depth or entity limit";
+    IMPORT_NOT_ANIMATLAB = "E0703", "an imported file is not an AnimatLab project or simulation";
+    IMPORT_BAD_VALUE = "E0704", "an imported element is missing or has a bad value";
+    IMPORT_UNKNOWN_SCALE = "E0705", "an imported scaled number has an unknown unit scale";
+    IMPORT_DANGLING_ID = "E0706", "an imported element refers to an ID that does not exist";
+    IMPORT_UNSUPPORTED = "E0707", "an imported element cannot be represented (strict import)";
     // W0xxx: warnings
 }
