@@ -1,0 +1,346 @@
+//! The [`Kernel`]: built from a validated spec, stepped by the caller.
+
+use crate::csr::{self, PlainCsr, StpCsr};
+use crate::error::{Divergence, SpecError};
+use crate::models::ca::CaTable;
+use crate::ring::Rings;
+use crate::rng::Rng;
+use crate::spec::{
+    ElectricalSynSpec, GradedSynSpec, InputId, NetworkSpec, NeuronId, OutputId, StpMode,
+    SynClassId, SynKind, Transfer,
+};
+use crate::state::{AhpTable, Params};
+use crate::validate::validate;
+
+/// Per-class constants for the membrane update and the pool decay.
+#[derive(Clone, Debug)]
+pub(crate) struct Classes {
+    /// Weight of the pooled value in the total conductance: 1 (conductance class) or 0 (current).
+    pub(crate) cg: Vec<f64>,
+    /// Weight in the current numerator: e_syn (conductance class) or 1 (current class).
+    pub(crate) cj: Vec<f64>,
+    /// e^(−dt/τ) per step.
+    pub(crate) decay: Vec<f64>,
+    /// Voltage dependence: max_rel, v_thresh, 1/(v_sat − v_thresh) (0, 0, 0 without it).
+    pub(crate) vd_max: Vec<f64>,
+    pub(crate) vd_th: Vec<f64>,
+    pub(crate) vd_inv: Vec<f64>,
+    /// Plasticity: factor, dt/τ_rec, multiplicative? (for classes without STP: unused).
+    pub(crate) stp_factor: Vec<f64>,
+    pub(crate) stp_dt_over_tau: Vec<f64>,
+    pub(crate) stp_mult: Vec<bool>,
+}
+
+/// A network ready to integrate. See the crate docs for the models and the order of events
+/// within a step.
+#[derive(Clone, Debug)]
+pub struct Kernel {
+    pub(crate) dt: f64,
+    pub(crate) seed: u64,
+    pub(crate) n: usize,
+    pub(crate) p: Params,
+    pub(crate) cls: Classes,
+    pub(crate) ahp: AhpTable,
+    pub(crate) ca: CaTable,
+    pub(crate) graded: Vec<GradedSynSpec>,
+    pub(crate) electrical: Vec<ElectricalSynSpec>,
+    /// Neurons that receive sparse contributions (graded, electrical, AHP, Ca), sorted.
+    pub(crate) extra: Vec<u32>,
+    pub(crate) ex_g: Vec<f64>,
+    pub(crate) ex_j: Vec<f64>,
+    pub(crate) plain: PlainCsr,
+    pub(crate) stp: StpCsr,
+    pub(crate) rings: Rings,
+    // Inputs.
+    pub(crate) in_neuron: Vec<u32>,
+    pub(crate) in_transfer: Vec<Transfer>,
+    pub(crate) in_current: Vec<f64>,
+    /// Inputs grouped by neuron: `in_by_neuron[in_off[i]..in_off[i + 1]]`.
+    pub(crate) in_off: Vec<usize>,
+    pub(crate) in_by_neuron: Vec<u32>,
+    pub(crate) outputs: Vec<u32>,
+    // State.
+    /// j_const + the neuron's input currents (A).
+    pub(crate) j_base: Vec<f64>,
+    pub(crate) v: Vec<f64>,
+    pub(crate) v_out: Vec<f64>,
+    pub(crate) theta: Vec<f64>,
+    pub(crate) ref_cnt: Vec<u32>,
+    /// Pooled spiking-synapse conductances (S) or currents (A), `class · n + neuron`.
+    pub(crate) pool: Vec<f64>,
+    /// Step index of each neuron's last spike (for the lazy STP recovery).
+    pub(crate) last_spike: Vec<u64>,
+    pub(crate) spikes: Vec<NeuronId>,
+    pub(crate) steps: u64,
+    pub(crate) rng: Rng,
+    pub(crate) stp_enabled: bool,
+}
+
+impl Kernel {
+    /// Validates `spec` and builds the kernel in its initial state (time 0, every potential
+    /// at `v_init`, no conductance, every plasticity factor 1, all input currents 0).
+    pub fn new(spec: &NetworkSpec) -> Result<Kernel, SpecError> {
+        validate(spec)?;
+        let n = spec.neurons.len();
+        let dt = spec.dt;
+        let nk = spec.classes.len();
+        let mut cls = Classes {
+            cg: Vec::with_capacity(nk),
+            cj: Vec::with_capacity(nk),
+            decay: Vec::with_capacity(nk),
+            vd_max: Vec::with_capacity(nk),
+            vd_th: Vec::with_capacity(nk),
+            vd_inv: Vec::with_capacity(nk),
+            stp_factor: Vec::with_capacity(nk),
+            stp_dt_over_tau: Vec::with_capacity(nk),
+            stp_mult: Vec::with_capacity(nk),
+        };
+        for c in &spec.classes {
+            match c.kind {
+                SynKind::Conductance { e_syn } => {
+                    cls.cg.push(1.0);
+                    cls.cj.push(e_syn);
+                }
+                SynKind::Current => {
+                    cls.cg.push(0.0);
+                    cls.cj.push(1.0);
+                }
+            }
+            cls.decay.push((-dt / c.tau).exp());
+            match c.volt_dep {
+                Some(vd) => {
+                    cls.vd_max.push(vd.max_rel);
+                    cls.vd_th.push(vd.v_thresh);
+                    cls.vd_inv.push(1.0 / (vd.v_sat - vd.v_thresh));
+                }
+                None => {
+                    cls.vd_max.push(0.0);
+                    cls.vd_th.push(0.0);
+                    cls.vd_inv.push(0.0);
+                }
+            }
+            match c.stp {
+                Some(s) => {
+                    cls.stp_factor.push(s.factor);
+                    cls.stp_dt_over_tau.push(dt / s.tau);
+                    cls.stp_mult.push(s.mode == StpMode::Multiplicative);
+                }
+                None => {
+                    cls.stp_factor.push(1.0);
+                    cls.stp_dt_over_tau.push(0.0);
+                    cls.stp_mult.push(true);
+                }
+            }
+        }
+        let has_stp: Vec<bool> = spec.classes.iter().map(|c| c.stp.is_some()).collect();
+        let (plain, stp) = csr::build(spec, &has_stp);
+        let max_delay = spec
+            .spiking
+            .iter()
+            .map(|s| s.delay_steps as usize)
+            .max()
+            .unwrap_or(0);
+        let rings = Rings::new(max_delay, nk * n);
+
+        let ahp = AhpTable::new(spec);
+        let ca = CaTable::new(spec);
+        let mut extra: Vec<u32> = Vec::new();
+        extra.extend(spec.graded.iter().map(|s| s.post.0));
+        for s in &spec.electrical {
+            extra.push(s.a.0);
+            extra.push(s.b.0);
+        }
+        extra.extend(&ahp.neuron);
+        extra.extend(&ca.neuron);
+        extra.sort_unstable();
+        extra.dedup();
+
+        let mut in_off = vec![0usize; n + 1];
+        for inp in &spec.inputs {
+            in_off[inp.neuron.index() + 1] += 1;
+        }
+        for i in 0..n {
+            in_off[i + 1] += in_off[i];
+        }
+        let mut fill = in_off.clone();
+        let mut in_by_neuron = vec![0u32; spec.inputs.len()];
+        for (k, inp) in spec.inputs.iter().enumerate() {
+            let i = inp.neuron.index();
+            in_by_neuron[fill[i]] = k as u32;
+            fill[i] += 1;
+        }
+
+        let p = Params::new(spec);
+        let mut kernel = Kernel {
+            dt,
+            seed: spec.seed,
+            n,
+            j_base: p.j_const.clone(),
+            v: p.v_init.clone(),
+            v_out: p.v_init.clone(),
+            theta: p.theta0.clone(),
+            p,
+            cls,
+            ahp,
+            ca,
+            graded: spec.graded.clone(),
+            electrical: spec.electrical.clone(),
+            extra,
+            ex_g: vec![0.0; n],
+            ex_j: vec![0.0; n],
+            plain,
+            stp,
+            rings,
+            in_neuron: spec.inputs.iter().map(|i| i.neuron.0).collect(),
+            in_transfer: spec.inputs.iter().map(|i| i.transfer).collect(),
+            in_current: vec![0.0; spec.inputs.len()],
+            in_off,
+            in_by_neuron,
+            outputs: spec.outputs.iter().map(|o| o.neuron.0).collect(),
+            ref_cnt: vec![0; n],
+            pool: vec![0.0; nk * n],
+            last_spike: vec![0; n],
+            spikes: Vec::with_capacity(n),
+            steps: 0,
+            rng: Rng::new(spec.seed),
+            stp_enabled: true,
+        };
+        kernel.reset();
+        Ok(kernel)
+    }
+
+    /// Back to the initial state (see [`Kernel::new`]); the noise stream restarts from the
+    /// seed, so a run after `reset` repeats the first one exactly. Input currents return to 0.
+    pub fn reset(&mut self) {
+        self.v.clone_from(&self.p.v_init);
+        self.v_out.clone_from(&self.p.v_init);
+        self.theta.clone_from(&self.p.theta0);
+        self.j_base.clone_from(&self.p.j_const);
+        self.in_current.fill(0.0);
+        self.ref_cnt.fill(0);
+        self.pool.fill(0.0);
+        self.last_spike.fill(0);
+        self.spikes.clear();
+        self.rings.clear();
+        self.stp.x.fill(1.0);
+        self.ahp.g.fill(0.0);
+        self.ca.reset();
+        self.steps = 0;
+        self.rng = Rng::new(self.seed);
+    }
+
+    /// Sets the raw value (sensor units) of input `id`; its transfer turns it into the current
+    /// injected from the next step on. A NaN value makes the next step diverge.
+    ///
+    /// # Panics
+    /// If `id` is not an input of the spec this kernel was built from.
+    pub fn set_input(&mut self, id: InputId, raw: f64) {
+        let k = id.index();
+        self.in_current[k] = self.in_transfer[k].apply(raw);
+        let i = self.in_neuron[k] as usize;
+        // Recomputed from the constant part, not updated by differences: no drift.
+        let mut j = self.p.j_const[i];
+        for &m in &self.in_by_neuron[self.in_off[i]..self.in_off[i + 1]] {
+            j += self.in_current[m as usize];
+        }
+        self.j_base[i] = j;
+    }
+
+    /// The current (A) input `id` injects, after its transfer.
+    ///
+    /// # Panics
+    /// If `id` is out of range.
+    pub fn input_current(&self, id: InputId) -> f64 {
+        self.in_current[id.index()]
+    }
+
+    /// Turns short-term plasticity on (the default) or off. Off: every spike transmits
+    /// `g_max` and the relative factors stay where they are.
+    pub fn set_stp_enabled(&mut self, on: bool) {
+        self.stp_enabled = on;
+    }
+
+    /// Simulated time (s): steps taken × dt.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.dt
+    }
+
+    /// Steps taken since construction or the last [`Kernel::reset`].
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The integration step (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Number of neurons.
+    pub fn neuron_count(&self) -> usize {
+        self.n
+    }
+
+    /// Membrane potential (V) of `id` at the current time; `v_peak` on the step it spiked.
+    ///
+    /// # Panics
+    /// If `id` is out of range.
+    pub fn voltage(&self, id: NeuronId) -> f64 {
+        self.v_out[id.index()]
+    }
+
+    /// All membrane potentials (V), indexed by neuron (as [`Kernel::voltage`]).
+    pub fn voltages(&self) -> &[f64] {
+        &self.v_out
+    }
+
+    /// The neurons that fired in the last step, in increasing index order.
+    pub fn spikes(&self) -> &[NeuronId] {
+        &self.spikes
+    }
+
+    /// The potential (V) of output `id`'s neuron.
+    ///
+    /// # Panics
+    /// If `id` is out of range.
+    pub fn output(&self, id: OutputId) -> f64 {
+        self.v_out[self.outputs[id.index()] as usize]
+    }
+
+    /// Current firing threshold (V) of `id` (θ0 unless it accommodates).
+    ///
+    /// # Panics
+    /// If `id` is out of range.
+    pub fn threshold(&self, id: NeuronId) -> f64 {
+        self.theta[id.index()]
+    }
+
+    /// The pooled conductance (S; A for a current class) of class `class` onto `post` that the
+    /// next step will hold (before any voltage dependence).
+    ///
+    /// # Panics
+    /// If an index is out of range.
+    pub fn conductance(&self, post: NeuronId, class: SynClassId) -> f64 {
+        assert!(post.index() < self.n, "neuron index out of range");
+        self.pool[class.index() * self.n + post.index()]
+    }
+
+    /// Heap memory held by the spiking-synapse tables and delay rings, and the number of
+    /// spiking synapses, so that callers can report bytes per synapse.
+    pub fn synapse_memory(&self) -> (usize, usize) {
+        let bytes = self.plain.heap_bytes() + self.stp.heap_bytes() + self.rings.buf.len() * 8;
+        (bytes, self.plain.target.len() + self.stp.target.len())
+    }
+
+    /// Advances by one step of dt. On divergence the step is completed, the time advances, and
+    /// the error names the lowest-index diverged neuron; call [`Kernel::reset`] before going on.
+    pub fn step(&mut self) -> Result<(), Divergence> {
+        match crate::step::step(self) {
+            None => Ok(()),
+            Some((i, v)) => Err(Divergence {
+                neuron: NeuronId(i),
+                time_s: self.time(),
+                v,
+            }),
+        }
+    }
+}
