@@ -65,12 +65,22 @@ codes! {
     // E00xx: syntax and files
     SYNTAX = "E0001", "syntax error";
     IO = "E0002", "a file cannot be read";
+    EXPECTED_UNIT = "E0003", "a bare number where the grammar requires a unit (module parameter default, `sim` time, plasticity time constant)";
+    UNKNOWN_UNIT = "E0004", "unit text that is not a known unit";
+    BAD_ARROW = "E0005", "an arrow that is not `->`, `-|` or `<->`";
+    INPUT_TOO_LARGE = "E0006", "a source file larger than the parser accepts";
+    SYNTAX_TOO_DEEP = "E0007", "brackets nested deeper than the parser accepts";
+    INCLUDE_CYCLE = "E0008", "files that include each other in a cycle";
+    INCLUDE_LIMIT = "E0009", "includes nested too deeply or too many files";
+    UNKNOWN_KEYWORD = "E0010", "a word where one of a fixed set is expected (sensor kind, parameter type, transfer function)";
+    UNTERMINATED = "E0011", "a block comment or string that is never closed";
+    OTHER_NEEDS_VAR = "E0012", "`other(…)` applied to something that is not a loop variable";
     // E01xx: names and modules (lowering)
     UNKNOWN_NAME = "E0101", "a name that is not declared";
     DUPLICATE_NAME = "E0102", "a name declared twice";
     KIND_MISMATCH = "E0103", "a name of the wrong kind (a synapse type that does not fit its arrow)";
     UNKNOWN_PARAM = "E0104", "a parameter the model, synapse kind or setting does not have";
-    MODULE_ARGS = "E0105", "module arguments that do not match its parameters";
+    MODULE_ARGS = "E0105", "arguments that do not match the parameters of a module or transfer function";
     OTHER_NOT_PAIR = "E0106", "`other(s)` over a set that does not have exactly two elements";
     BAD_INDEX = "E0107", "an index that is not an element of any index set";
     INHERITANCE_CYCLE = "E0108", "a params set or synapse type that inherits from itself";
