@@ -8,3 +8,6 @@
 //! | compile | `CheckedNetwork` → `Kernel`          | `spinal-net` + `spinal-kernel` |
 //! | run     | `Kernel` ⇄ `Biped`                   | `spinal` (`sim`) + `spinal-body` |
 //! | import  | AnimatLab `.aproj`/`.asim` → `Ast`   | `spinal-animatlab` |
+
+pub mod cli;
+pub mod report;

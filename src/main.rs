@@ -1,4 +1,6 @@
-//! The `spinal` command line; all logic lives in the library crates.
-fn main() {
-    std::process::exit(0);
+//! The `spinal` command line. All logic lives in the library; this only maps the result
+//! to the process exit code.
+
+fn main() -> std::process::ExitCode {
+    spinal::cli::main()
 }

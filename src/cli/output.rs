@@ -1,0 +1,23 @@
+//! Atomic output: a file is written next to its destination and renamed over it, so an
+//! interrupted or failed run never leaves a half-written file behind.
+
+use std::io::Write as _;
+use std::path::Path;
+
+/// Writes `bytes` to `path` atomically (temporary file in the same directory, then rename).
+///
+/// # Errors
+/// The I/O error, with the path in its message.
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create directory: {e}", dir.display()))?;
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)
+        .map_err(|e| format!("{}: cannot create a temporary file: {e}", dir.display()))?;
+    tmp.write_all(bytes).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    tmp.as_file().sync_all().map_err(|e| format!("{}: cannot sync: {e}", path.display()))?;
+    tmp.persist(path).map_err(|e| format!("{}: cannot write: {}", path.display(), e.error))?;
+    Ok(())
+}
