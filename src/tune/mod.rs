@@ -1,0 +1,3 @@
+//! Parameter search: CMA-ES ([`cmaes`]) over a network's `tune()` parameters.
+
+pub mod cmaes;
