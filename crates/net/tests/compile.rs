@@ -1,0 +1,133 @@
+//! Compilation to the kernel's input, tuned values, and writing tuned values back.
+
+mod common;
+
+use spinal_net::{compile, compile_with, retune_source, to_dot, TuneError};
+use std::path::PathBuf;
+
+fn ok(name: &str) -> PathBuf {
+    common::repo().join("tests/fixtures/ok").join(name)
+}
+
+#[test]
+fn bindings_compile_to_a_spec_the_kernel_accepts() {
+    let out = common::run(&ok("bindings.snn"));
+    let checked = out.checked.as_ref().expect("checks");
+    let k = compile(checked);
+    // 3 joints × 2 neurons + heel_sn + hip_mid + 6 motoneurons, per side.
+    assert_eq!(k.spec.neurons.len(), 2 * 14);
+    assert_eq!(k.neuron_names.len(), k.spec.neurons.len());
+    let mut sorted = k.neuron_names.clone();
+    sorted.sort();
+    assert_eq!(sorted, k.neuron_names, "kernel ids follow names");
+    assert_eq!(k.spec.graded.len(), 2);
+    assert_eq!(k.spec.electrical.len(), 2);
+    // Per side: 3 joint pairs × 2 + heel + 2 cross + 6 motor drives = 15 spiking.
+    assert_eq!(k.spec.spiking.len(), 2 * 15);
+    // inh and exc: two classes (their E_syn and tau differ).
+    assert_eq!(k.spec.classes.len(), 2);
+    assert_eq!(k.inputs.len(), 4);
+    assert_eq!(k.outputs.len(), 12);
+    assert_eq!(k.inputs[0].0, "heel_contact[L]");
+    assert_eq!(k.outputs[0].0, "ankle_dorsiflexor[L]");
+    assert!(k.output_transfers[0].is_some());
+    assert!(k.output_transfers[1].is_none());
+    let paths: Vec<&str> = k.tunables.iter().map(|t| t.path.as_str()).collect();
+    assert_eq!(
+        paths,
+        ["hip[L].ext.I", "hip[L].flx->ankle[L].flx:exc.g_max"]
+    );
+    spinal_kernel::Kernel::new(&k.spec).expect("the kernel accepts the spec");
+    // Windows are in radians: 10 deg .. 40 deg.
+    let w = k.spec.inputs.iter().find_map(|i| match i.transfer {
+        spinal_kernel::Transfer::Window { lo, hi, .. } => Some((lo, hi)),
+        _ => None,
+    });
+    let (lo, hi) = w.expect("a window input");
+    assert!((lo - 10f64.to_radians()).abs() < 1e-12 && (hi - 40f64.to_radians()).abs() < 1e-12);
+}
+
+#[test]
+fn tuned_values_reach_every_use() {
+    let out = common::run(&ok("bindings.snn"));
+    let checked = out.checked.as_ref().expect("checks");
+    let k0 = compile(checked);
+    let k1 = compile_with(checked, &[10e-9, 1e-6]).expect("in bounds");
+    let drive = |k: &spinal_net::CompiledKernel, name: &str| {
+        let i = k
+            .neuron_names
+            .iter()
+            .position(|n| n == name)
+            .expect("neuron");
+        k.spec.neurons[i].i_tonic
+    };
+    // One tune() in the loop drives both legs' hip half-centers, both neurons.
+    for n in ["hip[L].ext", "hip[L].flx", "hip[R].ext", "hip[R].flx"] {
+        assert!((drive(&k0, n) - 12e-9).abs() < 1e-18);
+        assert!((drive(&k1, n) - 10e-9).abs() < 1e-18, "{n}");
+    }
+    assert!(
+        (drive(&k1, "knee[L].ext") - 12e-9).abs() < 1e-18,
+        "other joints keep their drive"
+    );
+    let g: Vec<f64> = k1.spec.spiking.iter().map(|s| s.g_max).collect();
+    assert_eq!(
+        g.iter().filter(|v| (**v - 1e-6).abs() < 1e-18).count(),
+        2,
+        "{g:?}"
+    );
+    assert!(matches!(
+        compile_with(checked, &[1.0]),
+        Err(TuneError::Length { .. })
+    ));
+    assert!(matches!(
+        compile_with(checked, &[1.0, 1e-6]),
+        Err(TuneError::OutOfBounds { .. })
+    ));
+}
+
+#[test]
+fn retune_writes_new_initial_values_in_the_authors_units() {
+    let path = ok("bindings.snn");
+    let text = std::fs::read_to_string(&path).expect("readable");
+    let out = common::run(&path);
+    let checked = out.checked.as_ref().expect("checks");
+    let ast = spinal_syntax::parse(spinal_syntax::source::FileId(0), &text).expect("parses");
+    let printed = retune_source(&[ast], checked, &[13.5e-9, 0.75e-6]).expect("rewrites");
+    assert!(
+        printed[0].contains("tune(13.5 nA, 8 nA .. 16 nA)"),
+        "{}",
+        printed[0]
+    );
+    assert!(
+        printed[0].contains("tune(0.75 uS, 0.1 uS .. 2 uS)"),
+        "{}",
+        printed[0]
+    );
+    let again = common::run_text(&path, printed[0].clone());
+    let k = compile(again.checked.as_ref().expect("still checks"));
+    assert_eq!(k.tunables[0].init, 13.5e-9);
+    assert_eq!(k.tunables[1].init, 0.75e-6);
+}
+
+#[test]
+fn dot_has_clusters_and_arrow_styles() {
+    let out = common::run(&ok("bindings.snn"));
+    let dot = to_dot(out.checked.as_ref().expect("checks"));
+    assert!(dot.starts_with("digraph \"bindings\" {"));
+    assert!(dot.contains("label=\"hip[L] : joint\""));
+    assert!(dot.contains("\"hip[L].ext\" -> \"hip[L].flx\" [arrowhead=tee"));
+    assert!(dot.contains("\"hip[L].flx\" -> \"ankle[L].flx\" [arrowhead=normal"));
+    assert!(dot.contains("\"knee[L].ext\" -> \"knee[L].flx\" [dir=none, style=dashed"));
+    assert!(dot.contains("\"sensor:heel_contact[L]\" [shape=box"));
+    assert!(dot.contains("\"muscle:hip_flexor[R]\" [shape=box"));
+    assert_eq!(
+        dot,
+        to_dot(
+            common::run(&ok("bindings.snn"))
+                .checked
+                .as_ref()
+                .expect("checks")
+        )
+    );
+}
