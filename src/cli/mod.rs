@@ -4,7 +4,16 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod check;
+mod compile;
+mod diff;
+mod fmt;
+mod graph;
+mod import;
 mod output;
+mod run;
+mod sim;
+mod tune;
 
 pub(crate) use output::write_atomic;
 
@@ -17,7 +26,18 @@ struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
-enum Command {}
+enum Command {
+    /// Parse, lower and validate network files.
+    Check(check::Args),
+    /// Format network files canonically.
+    Fmt(fmt::Args),
+    /// Run a network closed-loop with the biped.
+    Run(run::Args),
+    /// Simulate the network alone (no body): spikes, potentials, raster and plots.
+    Sim(sim::Args),
+    /// Search a network's tune(...) values with CMA-ES.
+    Tune(tune::Args),
+}
 
 /// Runs the command line and returns the process exit code.
 #[must_use]
@@ -30,6 +50,23 @@ pub fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
-    let code: u8 = match cli.command {};
+    let code: u8 = match &cli.command {
+        Command::Check(a) => check::run(a),
+        Command::Fmt(a) => fmt::run(a),
+        Command::Compile(a) => compile::run(a),
+        Command::Diff(a) => diff::run(a),
+        Command::Graph(a) => graph::run(a),
+        Command::Import(a) => import::run(a),
+        Command::Run(a) => run::run(a),
+        Command::Sim(a) => sim::run(a),
+        Command::Tune(a) => tune::run(a),
+    };
     ExitCode::from(code)
+}
+
+/// Prints diagnostics to stderr in the one plain format.
+pub(crate) fn report_diagnostics(ds: &[spinal_syntax::diag::Diagnostic], sources: &spinal_syntax::source::SourceMap) {
+    if !ds.is_empty() {
+        eprint!("{}", spinal_syntax::diag::render_all(ds, sources));
+    }
 }

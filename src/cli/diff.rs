@@ -1,0 +1,52 @@
+//! `spinal diff A B`: the semantic difference of two networks, each a `.snn` source or a
+//! compiled JSON (`spinal compile --format json`). Exit 0 same, 1 different, 2 error.
+
+use super::report_diagnostics;
+use crate::Front;
+use spinal_net::Compiled;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `spinal diff`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    /// The old network (`.snn` or compiled `.json`).
+    a: PathBuf,
+    /// The new network (`.snn` or compiled `.json`).
+    b: PathBuf,
+}
+
+/// Reads either kind of file into its canonical compiled form.
+fn compiled(path: &Path) -> Option<Compiled> {
+    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    if is_json {
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!("{}: cannot read: {e}", path.display());
+                return None;
+            }
+        };
+        return match Compiled::from_json(&text) {
+            Ok(c) => Some(c),
+            Err(e) => {
+                eprintln!("{}: not a compiled network: {e}", path.display());
+                None
+            }
+        };
+    }
+    let front = Front::load(path);
+    report_diagnostics(&front.diagnostics, &front.sources);
+    front.checked.as_ref().map(Compiled::new)
+}
+
+pub(crate) fn run(args: &Args) -> u8 {
+    let (Some(a), Some(b)) = (compiled(&args.a), compiled(&args.b)) else {
+        return 2;
+    };
+    let diff = spinal_net::diff(&a, &b);
+    if diff.is_empty() {
+        return 0;
+    }
+    print!("{diff}");
+    1
+}

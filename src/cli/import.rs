@@ -1,0 +1,61 @@
+//! `spinal import FILE.aproj|FILE.asim [-o OUT.snn] [--strict]`: an AnimatLab neural model
+//! as `.snn` source. What cannot be represented is listed on stderr, never dropped silently.
+
+use super::write_atomic;
+use std::path::PathBuf;
+
+/// Arguments of `spinal import`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    /// The AnimatLab project (`.aproj`) or simulation (`.asim`) file.
+    file: PathBuf,
+    /// Write the `.snn` source to this file (atomically) instead of stdout.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Fail when anything that changes the network's behaviour cannot be imported.
+    #[arg(long)]
+    strict: bool,
+}
+
+pub(crate) fn run(args: &Args) -> u8 {
+    let name = args.file.display().to_string();
+    let opts = spinal_animatlab::ImportOptions { strict: args.strict, ..Default::default() };
+    // The size bound is checked before reading the whole file into memory.
+    if let Ok(meta) = std::fs::metadata(&args.file) {
+        if meta.len() > opts.max_bytes as u64 {
+            eprintln!("{name}: error: the file is {} bytes; at most {} are accepted", meta.len(), opts.max_bytes);
+            return 1;
+        }
+    }
+    let text = match std::fs::read(&args.file) {
+        Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
+        Err(e) => {
+            eprintln!("{name}: cannot read: {e}");
+            return 1;
+        }
+    };
+    let imported = match spinal_animatlab::import(&name, &text, &opts) {
+        Ok(i) => i,
+        Err(e) => {
+            eprintln!("{e}");
+            return 1;
+        }
+    };
+    let report = imported.report.render();
+    if !report.is_empty() {
+        eprint!("{report}");
+    }
+    match &args.output {
+        Some(path) => match write_atomic(path, imported.text.as_bytes()) {
+            Ok(()) => 0,
+            Err(e) => {
+                eprintln!("{e}");
+                1
+            }
+        },
+        None => {
+            print!("{}", imported.text);
+            0
+        }
+    }
+}
