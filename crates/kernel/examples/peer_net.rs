@@ -15,13 +15,18 @@
 //!     afterwards reads NOUT potentials, as a closed-loop controller does.
 //! ```
 //!
-//! Only the stepping loop is timed; building the kernel (CSR, rings) is reported apart.
+//! Only the stepping loop is timed; building the kernel (CSR, rings) is reported apart. Both
+//! wall time and the thread's CPU time (from /proc/thread-self/schedstat, Linux) are reported:
+//! on a machine with more runnable processes than cores the wall time mostly measures the
+//! scheduler, the CPU time the work.
 
 use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use spinal_kernel::bench_networks::{controller_network, random_network, random_network_conductance};
+use spinal_kernel::bench_networks::{
+    controller_network, random_network, random_network_conductance,
+};
 use spinal_kernel::{
     InputId, InputSpec, Kernel, NetworkSpec, NeuronId, OutputId, OutputSpec, SynKind, Transfer,
 };
@@ -80,8 +85,11 @@ fn export(args: &[String]) -> Result<(), String> {
     let n0 = &spec.neurons[0];
     // The generator gives every neuron the same parameters except v_init; say so if not.
     if spec.neurons.iter().any(|x| {
-        (x.c, x.g_leak, x.e_rest, x.v_reset, x.v_th, x.t_ref, x.i_tonic)
-            != (n0.c, n0.g_leak, n0.e_rest, n0.v_reset, n0.v_th, n0.t_ref, n0.i_tonic)
+        (
+            x.c, x.g_leak, x.e_rest, x.v_reset, x.v_th, x.t_ref, x.i_tonic,
+        ) != (
+            n0.c, n0.g_leak, n0.e_rest, n0.v_reset, n0.v_th, n0.t_ref, n0.i_tonic,
+        )
     }) {
         return Err("the network's neurons differ in more than v_init".into());
     }
@@ -125,15 +133,31 @@ fn export(args: &[String]) -> Result<(), String> {
     }
     write("v_init.f64", &vi)?;
     let s = &spec.spiking;
-    write("pre.u32", &col(&|b, i| b.extend_from_slice(&s[i].pre.0.to_le_bytes())))?;
-    write("post.u32", &col(&|b, i| b.extend_from_slice(&s[i].post.0.to_le_bytes())))?;
+    write(
+        "pre.u32",
+        &col(&|b, i| b.extend_from_slice(&s[i].pre.0.to_le_bytes())),
+    )?;
+    write(
+        "post.u32",
+        &col(&|b, i| b.extend_from_slice(&s[i].post.0.to_le_bytes())),
+    )?;
     write("class.u8", &col(&|b, i| b.push(s[i].class.0 as u8)))?;
-    write("weight.f64", &col(&|b, i| b.extend_from_slice(&s[i].g_max.to_le_bytes())))?;
+    write(
+        "weight.f64",
+        &col(&|b, i| b.extend_from_slice(&s[i].g_max.to_le_bytes())),
+    )?;
     write(
         "delay.u16",
         &col(&|b, i| b.extend_from_slice(&(s[i].delay_steps as u16).to_le_bytes())),
     )?;
     Ok(())
+}
+
+/// CPU time (s) this thread has run, or `None` where /proc/thread-self/schedstat is missing.
+fn thread_cpu_s() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns as f64 * 1e-9)
 }
 
 fn median(xs: &[f64]) -> f64 {
@@ -172,11 +196,16 @@ fn bench(args: &[String]) -> Result<(), String> {
             for i in 0..nin {
                 spec.inputs.push(InputSpec {
                     neuron: NeuronId(i as u32),
-                    transfer: Transfer::Linear { gain: 1e-12, offset: 0.0 },
+                    transfer: Transfer::Linear {
+                        gain: 1e-12,
+                        offset: 0.0,
+                    },
                 });
             }
             for i in 0..nout {
-                spec.outputs.push(OutputSpec { neuron: NeuronId((n - 1 - i) as u32) });
+                spec.outputs.push(OutputSpec {
+                    neuron: NeuronId((n - 1 - i) as u32),
+                });
             }
         }
     }
@@ -184,13 +213,16 @@ fn bench(args: &[String]) -> Result<(), String> {
     let t0 = Instant::now();
     let mut kernel = Kernel::new(&spec).map_err(|e| format!("invalid spec: {e}"))?;
     let build_s = t0.elapsed().as_secs_f64();
-    let (syn_bytes, syn_count) = kernel.synapse_memory();
+    let mem = kernel.memory();
+    let (syn_bytes, syn_count) = (mem.synapse_table_bytes + mem.ring_bytes, mem.synapses);
     let mut run_s = Vec::with_capacity(reps);
+    let mut cpu_s = Vec::with_capacity(reps);
     let mut spikes = 0u64;
     let mut sink = 0.0f64;
     for rep in 0..reps {
         kernel.reset();
         let mut count = 0u64;
+        let c0 = thread_cpu_s();
         let t = Instant::now();
         if io.is_some() {
             for s in 0..steps {
@@ -212,13 +244,19 @@ fn bench(args: &[String]) -> Result<(), String> {
             }
         }
         run_s.push(t.elapsed().as_secs_f64());
+        if let (Some(a), Some(b)) = (c0, thread_cpu_s()) {
+            cpu_s.push(b - a);
+        }
         if rep == 0 {
             spikes = count;
         } else if count != spikes {
-            return Err(format!("repetition {rep} gave {count} spikes, the first {spikes}"));
+            return Err(format!(
+                "repetition {rep} gave {count} spikes, the first {spikes}"
+            ));
         }
     }
     let med = median(&run_s);
+    let cpu_med = (!cpu_s.is_empty()).then(|| median(&cpu_s));
     let sim_s = steps as f64 * spec.dt;
     let out = serde_json::json!({
         "network": if controller { "controller".to_string() } else { format!("random n={n}") },
@@ -232,6 +270,10 @@ fn bench(args: &[String]) -> Result<(), String> {
         "median_run_s": med,
         "us_per_step": med / steps as f64 * 1e6,
         "neuron_updates_per_s": (n as f64 * steps as f64) / med,
+        "cpu_s": cpu_s,
+        "median_cpu_s": cpu_med,
+        "cpu_us_per_step": cpu_med.map(|c| c / steps as f64 * 1e6),
+        "neuron_updates_per_cpu_s": cpu_med.map(|c| (n as f64 * steps as f64) / c),
         "spikes": spikes,
         "rate_hz": spikes as f64 / (n as f64 * sim_s),
         "synapse_bytes": syn_bytes,

@@ -34,7 +34,8 @@ fn run() -> Result<(), String> {
             .iter()
             .position(|a| a == name)
             .ok_or_else(|| format!("missing {name}; {USAGE}"))?;
-        args.get(i + 1).ok_or_else(|| format!("{name} needs a value"))
+        args.get(i + 1)
+            .ok_or_else(|| format!("{name} needs a value"))
     };
     let duration: f64 = value("--duration")?
         .parse()
@@ -49,9 +50,7 @@ fn run() -> Result<(), String> {
     let steps = (duration / spec.dt).round() as u64;
     let mut csv = String::from("time_s,neuron\n");
     for _ in 0..steps {
-        kernel
-            .step()
-            .map_err(|e| format!("diverged: {e:?}"))?;
+        kernel.step().map_err(|e| format!("diverged: {e:?}"))?;
         let t = kernel.time();
         for id in kernel.spikes() {
             csv.push_str(&format!("{t:.6},{}\n", id.0));
