@@ -1,0 +1,724 @@
+//! The biped in rapier2d: a multibody (reduced coordinates) whose root is the free pelvis.
+//!
+//! Frame: x forward (walking direction), y up, metres; angles counter-clockwise positive in
+//! rapier and converted to the clinical convention for sensors. Order of events in
+//! [`Biped::step`]:
+//! 1. every muscle reads its path length and lengthening velocity from the current body
+//!    state, and its tension is advanced exactly over `dt` with its activation held;
+//! 2. user forces are cleared and each muscle's tension is applied equal and opposite at the
+//!    two ends of every straight piece of its path (`add_force_at_point`);
+//! 3. rapier advances the bodies by `dt`;
+//! 4. contact forces (impulses of this step / dt) and joint sensors are read into the cache
+//!    that [`Biped::sensor`] returns.
+
+use crate::config::{BodyConfig, BodyError, LegAngles, StimulusConfig};
+use crate::draw::{LegPose, Pose};
+use crate::muscle::{LinearHill, MuscleModel};
+use crate::names::{MuscleId, Quantity, SensorId, Side, NUM_MUSCLES, NUM_SENSORS};
+use crate::terrain::{Terrain, OBSTACLE_LENGTH};
+use rapier2d::math::Pose as Iso;
+use rapier2d::prelude::*;
+
+type V2 = Vector;
+
+fn v2(p: [f64; 2]) -> V2 {
+    V2::new(p[0] as Real, p[1] as Real)
+}
+
+/// One leg's rigid bodies and the colliders its contact sensors read.
+#[derive(Debug, Clone, Copy)]
+struct Leg {
+    thigh: RigidBodyHandle,
+    shank: RigidBodyHandle,
+    heel: RigidBodyHandle,
+    toe: RigidBodyHandle,
+    heel_collider: ColliderHandle,
+    toe_collider: ColliderHandle,
+}
+
+/// A muscle in the world: its path and its model.
+#[derive(Debug, Clone)]
+struct Muscle {
+    path: Vec<(RigidBodyHandle, V2)>,
+    model: LinearHill,
+    stimulus: StimulusConfig,
+    activation: f64,
+    length: f64,
+    velocity: f64,
+}
+
+/// The muscle-actuated planar biped. See the module docs for the order of events in a step.
+pub struct Biped {
+    dt: f64,
+    gravity: V2,
+    params: IntegrationParameters,
+    pipeline: PhysicsPipeline,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    pelvis: RigidBodyHandle,
+    legs: [Leg; 2],
+    robot_bodies: Vec<RigidBodyHandle>,
+    robot_colliders: Vec<ColliderHandle>,
+    muscles: Vec<Muscle>,
+    sensors: [f64; NUM_SENSORS],
+    ground_force: [f64; 2],
+    time: f64,
+    launch_hip_height: f64,
+    launch_pitch: f64,
+    fall_height_fraction: f64,
+    fall_pitch: f64,
+    foot_geom: FootGeom,
+    pelvis_geom: [f64; 3],
+    terrain: Terrain,
+}
+
+/// Foot geometry kept for drawing: heel back-bottom and hinge in the heel frame, toe tip in the
+/// toe frame.
+#[derive(Debug, Clone, Copy)]
+struct FootGeom {
+    heel_back: V2,
+    heel_front: V2,
+    toe_tip: V2,
+    toe_top: V2,
+}
+
+/// Rapier angle of `child` relative to `parent`, radians, counter-clockwise positive.
+fn rel_angle(bodies: &RigidBodySet, parent: RigidBodyHandle, child: RigidBodyHandle) -> f64 {
+    let rp = bodies[parent].rotation();
+    let rc = bodies[child].rotation();
+    (rp.inverse() * *rc).angle() as f64
+}
+
+fn rel_angvel(bodies: &RigidBodySet, parent: RigidBodyHandle, child: RigidBodyHandle) -> f64 {
+    (bodies[child].angvel() - bodies[parent].angvel()) as f64
+}
+
+/// Sign that turns a rapier relative angle into the clinical one, per joint (hip, knee, ankle,
+/// toe): hip flexion is counter-clockwise, knee flexion clockwise, dorsiflexion counter-clockwise.
+const CLINICAL_SIGN: [f64; 4] = [1.0, -1.0, 1.0, 1.0];
+
+impl Biped {
+    /// Builds the biped on `terrain` in the configuration's launch state.
+    pub fn new(cfg: &BodyConfig, terrain: &Terrain) -> Result<Biped, BodyError> {
+        cfg.validate()?;
+        let mut params = IntegrationParameters::default();
+        params.dt = cfg.sim.dt as Real;
+        params.num_solver_iterations = cfg.sim.solver_substeps as usize;
+        params.contact_recycling = false;
+        params.max_ccd_substeps = 0;
+        params.static_contact_softness = SpringCoefficients::new(
+            cfg.ground.contact_frequency as Real,
+            cfg.ground.contact_damping_ratio as Real,
+        );
+
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        let mut multibody_joints = MultibodyJointSet::new();
+
+        // Terrain first: it is collider1 of every contact pair with the robot.
+        let ground_groups = InteractionGroups::new(Group::GROUP_1, Group::ALL, InteractionTestMode::And);
+        let robot_groups = InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+        let friction = cfg.ground.friction as Real;
+        let ground = bodies.insert(RigidBodyBuilder::fixed());
+        let ground_collider = if terrain.slope_deg == 0.0 {
+            ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y))
+        } else {
+            let far = 1000.0;
+            let verts = vec![
+                v2([-far, 0.0]),
+                v2([terrain.slope_start, 0.0]),
+                v2([terrain.slope_start + far, terrain.height_at(terrain.slope_start + far)]),
+            ];
+            ColliderBuilder::polyline(verts, None)
+        };
+        colliders.insert_with_parent(
+            ground_collider.friction(friction).collision_groups(ground_groups),
+            ground,
+            &mut bodies,
+        );
+        for o in &terrain.obstacles {
+            let a = terrain.angle_at(o.distance + 1e-9);
+            let c = terrain.obstacle_corners(o);
+            let centre = [(c[0][0] + c[2][0]) / 2.0, (c[0][1] + c[2][1]) / 2.0];
+            colliders.insert_with_parent(
+                ColliderBuilder::cuboid((OBSTACLE_LENGTH / 2.0) as Real, (o.height / 2.0) as Real)
+                    .position(Iso::new(v2(centre), a as Real))
+                    .friction(friction)
+                    .collision_groups(ground_groups),
+                ground,
+                &mut bodies,
+            );
+        }
+
+        // The robot at zero joint angles with the hip axis at the origin; the launch pose is
+        // applied afterwards through the multibody coordinates.
+        let robot_collider = |b: ColliderBuilder| b.density(0.0).friction(friction).collision_groups(robot_groups);
+        let dynamic = |pos: [f64; 2], com: [f64; 2], mass: f64, inertia: f64| {
+            RigidBodyBuilder::dynamic()
+                .translation(v2(pos))
+                .can_sleep(false)
+                .additional_mass_properties(MassProperties::new(v2(com), mass as Real, inertia as Real))
+        };
+        let p = &cfg.pelvis;
+        let pelvis_centre = [0.0, p.height / 2.0 - p.hip_above_bottom];
+        let pelvis = bodies.insert(dynamic(
+            [0.0, 0.0],
+            [0.0, p.com_above_hip],
+            p.mass,
+            p.mass * (p.width * p.width + p.height * p.height) / 12.0,
+        ));
+        let mut robot_colliders = Vec::new();
+        robot_colliders.push(colliders.insert_with_parent(
+            robot_collider(ColliderBuilder::cuboid((p.width / 2.0) as Real, (p.height / 2.0) as Real))
+                .translation(v2(pelvis_centre)),
+            pelvis,
+            &mut bodies,
+        ));
+        let mut robot_bodies = vec![pelvis];
+
+        let f = &cfg.foot;
+        let toe_len = f.length - f.heel_length;
+        let hinge = [f.heel_length - f.ankle_forward, -f.ankle_height + f.height / 2.0];
+        let heel_centre = [f.heel_length / 2.0 - f.ankle_forward, -f.ankle_height + f.height / 2.0];
+        let box_inertia = |m: f64, a: f64, b: f64| m * (a * a + b * b) / 12.0;
+        let (tl, sl) = (cfg.thigh.length, cfg.shank.length);
+        let deg = |d: f64| d.to_radians() as Real;
+        let j = &cfg.joints;
+        let mut legs = Vec::new();
+        for _side in Side::BOTH {
+            let thigh = bodies.insert(dynamic(
+                [0.0, 0.0],
+                [0.0, -tl / 2.0],
+                cfg.thigh.mass,
+                box_inertia(cfg.thigh.mass, tl, cfg.thigh.width),
+            ));
+            let shank = bodies.insert(dynamic(
+                [0.0, -tl],
+                [0.0, -sl / 2.0],
+                cfg.shank.mass,
+                box_inertia(cfg.shank.mass, sl, cfg.shank.width),
+            ));
+            let heel = bodies.insert(dynamic(
+                [0.0, -tl - sl],
+                heel_centre,
+                f.heel_mass,
+                box_inertia(f.heel_mass, f.heel_length, f.height),
+            ));
+            let toe = bodies.insert(dynamic(
+                [hinge[0], -tl - sl + hinge[1]],
+                [toe_len / 2.0, 0.0],
+                f.toe_mass,
+                box_inertia(f.toe_mass, toe_len, f.height),
+            ));
+            for (b, seg) in [(thigh, &cfg.thigh), (shank, &cfg.shank)] {
+                let r = seg.width / 2.0;
+                let half = (seg.length / 2.0 - r).max(0.0);
+                robot_colliders.push(colliders.insert_with_parent(
+                    robot_collider(ColliderBuilder::capsule_y(half as Real, r as Real))
+                        .translation(v2([0.0, -seg.length / 2.0])),
+                    b,
+                    &mut bodies,
+                ));
+            }
+            let heel_collider = colliders.insert_with_parent(
+                robot_collider(ColliderBuilder::cuboid((f.heel_length / 2.0) as Real, (f.height / 2.0) as Real))
+                    .translation(v2(heel_centre)),
+                heel,
+                &mut bodies,
+            );
+            let toe_collider = colliders.insert_with_parent(
+                robot_collider(ColliderBuilder::cuboid((toe_len / 2.0) as Real, (f.height / 2.0) as Real))
+                    .translation(v2([toe_len / 2.0, 0.0])),
+                toe,
+                &mut bodies,
+            );
+            robot_colliders.push(heel_collider);
+            robot_colliders.push(toe_collider);
+            let revolute = |a1: [f64; 2], limits: [Real; 2]| {
+                RevoluteJointBuilder::new()
+                    .local_anchor1(v2(a1))
+                    .local_anchor2(V2::ZERO)
+                    .limits(limits)
+                    .contacts_enabled(false)
+            };
+            // Insert root → leaf. Limits are in rapier's sense (knee flexion is clockwise).
+            let joints = [
+                (pelvis, thigh, revolute([0.0, 0.0], [deg(j.hip_deg[0]), deg(j.hip_deg[1])])),
+                (thigh, shank, revolute([0.0, -tl], [-deg(j.knee_deg[1]), -deg(j.knee_deg[0])])),
+                (shank, heel, revolute([0.0, -sl], [deg(j.ankle_deg[0]), deg(j.ankle_deg[1])])),
+                (heel, toe, revolute(hinge, [deg(j.toe_deg[0]), deg(j.toe_deg[1])])),
+            ];
+            for (a, b, joint) in joints {
+                multibody_joints
+                    .insert(a, b, joint, true)
+                    .ok_or_else(|| BodyError::Invalid {
+                        field: "joints".into(),
+                        message: "the multibody rejected a joint".into(),
+                    })?;
+            }
+            robot_bodies.extend([thigh, shank, heel, toe]);
+            legs.push(Leg {
+                thigh,
+                shank,
+                heel,
+                toe,
+                heel_collider,
+                toe_collider,
+            });
+        }
+        let legs = [legs[0], legs[1]];
+
+        // Multibody extras: no default damping anywhere (the root's pitch included: there is no
+        // pitch support of any kind); the heel–toe spring and damper are implicit per-DoF terms.
+        let k_rot = f.spring_stiffness * f.spring_lever * f.spring_lever;
+        let c_rot = f.spring_damping * f.spring_lever * f.spring_lever;
+        let mb_index = multibody_joints
+            .rigid_body_link(pelvis)
+            .map(|l| l.multibody)
+            .ok_or_else(|| BodyError::Invalid {
+                field: "joints".into(),
+                message: "the pelvis is not the root of a multibody".into(),
+            })?;
+        let toe_links: Vec<usize> = legs
+            .iter()
+            .filter_map(|l| multibody_joints.rigid_body_link(l.toe).map(|id| id.id))
+            .collect();
+        let launch_links: Vec<(usize, f64)> = {
+            let mut v = Vec::new();
+            for (leg, a) in legs.iter().zip([&cfg.launch.left, &cfg.launch.right]) {
+                for (b, ang) in [(leg.thigh, 0), (leg.shank, 1), (leg.heel, 2), (leg.toe, 3)] {
+                    if let Some(id) = multibody_joints.rigid_body_link(b) {
+                        v.push((id.id, launch_rapier_angle(a, ang)));
+                    }
+                }
+            }
+            v
+        };
+        {
+            let mb = multibody_joints.get_multibody_mut(mb_index).ok_or_else(|| BodyError::Invalid {
+                field: "joints".into(),
+                message: "multibody missing".into(),
+            })?;
+            mb.damping_mut().fill(0.0);
+            for &li in &toe_links {
+                let dof = mb.link(li).map(|l| l.assembly_id());
+                if let Some(link) = mb.link_mut(li) {
+                    link.joint.set_spring(2, k_rot as Real, 0.0);
+                }
+                if let Some(dof) = dof {
+                    mb.damping_mut()[dof] = c_rot as Real;
+                }
+            }
+            // Launch pose: joint coordinates, then forward kinematics.
+            let mut disp = vec![0.0 as Real; mb.ndofs()];
+            for &(li, ang) in &launch_links {
+                if let Some(l) = mb.link(li) {
+                    disp[l.assembly_id()] = ang as Real;
+                }
+            }
+            mb.apply_displacements(&disp);
+            let pitch = cfg.launch.pelvis_pitch_deg.to_radians();
+            bodies[pelvis].set_position(Iso::new(V2::ZERO, pitch as Real), true);
+            mb.forward_kinematics(&bodies, true);
+            mb.update_rigid_bodies(&mut bodies, true);
+        }
+        // Lift the whole body so that its lowest point is `clearance` above the ground.
+        let mut lowest = f64::INFINITY;
+        let mut min_gap = f64::INFINITY;
+        for &c in &robot_colliders {
+            let Some(aabb) = collider_aabb(&bodies, &colliders, c) else {
+                continue;
+            };
+            lowest = lowest.min(aabb.mins.y as f64);
+            // Over slopes and obstacles, the gap to the local ground height.
+            let xs = [aabb.mins.x as f64, aabb.maxs.x as f64];
+            for x in xs {
+                let g = terrain.height_at(x);
+                min_gap = min_gap.min(aabb.mins.y as f64 - g);
+            }
+        }
+        let lift = cfg.launch.clearance - min_gap.min(lowest);
+        let pitch = cfg.launch.pelvis_pitch_deg.to_radians();
+        bodies[pelvis].set_position(Iso::new(V2::new(0.0, lift as Real), pitch as Real), true);
+        {
+            let mb = multibody_joints.get_multibody_mut(mb_index).ok_or_else(|| BodyError::Invalid {
+                field: "joints".into(),
+                message: "multibody missing".into(),
+            })?;
+            mb.forward_kinematics(&bodies, true);
+            mb.update_rigid_bodies(&mut bodies, true);
+            // Forward velocity: the free root's x velocity; with zero joint velocities every
+            // link moves with it.
+            mb.generalized_velocity_mut()[0] = cfg.launch.forward_velocity as Real;
+        }
+        for &b in &robot_bodies {
+            bodies[b].set_linvel(V2::new(cfg.launch.forward_velocity as Real, 0.0), true);
+        }
+
+        let segment = |leg: &Leg, name: &str| -> RigidBodyHandle {
+            match name {
+                "pelvis" => pelvis,
+                "thigh" => leg.thigh,
+                "shank" => leg.shank,
+                "heel" => leg.heel,
+                _ => leg.toe,
+            }
+        };
+        let mut muscles = Vec::with_capacity(NUM_MUSCLES);
+        for id in MuscleId::all() {
+            let mc = cfg.muscles.in_order()[id.kind_index()];
+            let leg = &legs[id.side().index()];
+            muscles.push(Muscle {
+                path: mc.path.iter().map(|a| (segment(leg, &a.segment), v2(a.at))).collect(),
+                model: LinearHill::new(mc),
+                stimulus: mc.stimulus,
+                activation: 0.0,
+                length: 0.0,
+                velocity: 0.0,
+            });
+        }
+
+        let hip_height = bodies[pelvis].translation().y as f64;
+        let mut biped = Biped {
+            dt: cfg.sim.dt,
+            gravity: V2::new(0.0, -cfg.sim.gravity as Real),
+            params,
+            pipeline: PhysicsPipeline::new(),
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies,
+            colliders,
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints,
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            pelvis,
+            legs,
+            robot_bodies,
+            robot_colliders,
+            muscles,
+            sensors: [0.0; NUM_SENSORS],
+            ground_force: [0.0; 2],
+            time: 0.0,
+            launch_hip_height: hip_height - terrain.height_at(0.0),
+            launch_pitch: pitch,
+            fall_height_fraction: cfg.fall.height_fraction,
+            fall_pitch: cfg.fall.pitch_deg.to_radians(),
+            foot_geom: FootGeom {
+                heel_back: v2([-f.ankle_forward, -f.ankle_height]),
+                heel_front: v2([f.heel_length - f.ankle_forward, -f.ankle_height]),
+                toe_tip: v2([toe_len, -f.height / 2.0]),
+                toe_top: v2([toe_len, f.height / 2.0]),
+            },
+            pelvis_geom: [p.width, p.height, p.hip_above_bottom],
+            terrain: terrain.clone(),
+        };
+        biped.measure_muscles();
+        biped.read_sensors();
+        Ok(biped)
+    }
+
+    /// Sets a muscle's activation directly (0..1, clamped; fraction of its largest active force).
+    pub fn set_activation(&mut self, muscle: MuscleId, activation: f64) {
+        let a = if activation.is_nan() { 0.0 } else { activation.clamp(0.0, 1.0) };
+        self.muscles[muscle.index()].activation = a;
+    }
+
+    /// Sets a muscle's activation from a motoneuron membrane voltage (V) through the muscle's
+    /// stimulus–tension sigmoid.
+    pub fn set_motor_voltage(&mut self, muscle: MuscleId, voltage: f64) {
+        let st = &self.muscles[muscle.index()].stimulus;
+        let max = st.max_force();
+        let a = if max > 0.0 && !voltage.is_nan() { st.force(voltage) / max } else { 0.0 };
+        self.set_activation(muscle, a);
+    }
+
+    /// The current activation of a muscle (0..1).
+    pub fn activation(&self, muscle: MuscleId) -> f64 {
+        self.muscles[muscle.index()].activation
+    }
+
+    /// Advances muscles and physics by one step (`sim.dt`).
+    pub fn step(&mut self) {
+        // 1. Muscles: exact update with the lengths and velocities of the current state
+        //    (measured at the end of the previous step, or by `new`).
+        for m in &mut self.muscles {
+            m.model.update(m.length, m.velocity, m.activation, self.dt);
+        }
+        // 2. Forces: user forces persist in rapier, so clear them every step.
+        for &b in &self.robot_bodies {
+            let rb = &mut self.bodies[b];
+            rb.reset_forces(false);
+            rb.reset_torques(false);
+        }
+        for m in &self.muscles {
+            let t = m.model.tension() as Real;
+            if t <= 0.0 {
+                continue;
+            }
+            for w in m.path.windows(2) {
+                let (ba, la) = w[0];
+                let (bb, lb) = w[1];
+                if ba == bb {
+                    continue; // internal to one segment: the forces cancel
+                }
+                let pa = *self.bodies[ba].position() * la;
+                let pb = *self.bodies[bb].position() * lb;
+                let d = pb - pa;
+                let len = d.length();
+                if len <= 1e-9 {
+                    continue;
+                }
+                let u = d / len;
+                self.bodies[ba].add_force_at_point(u * t, pa, false);
+                self.bodies[bb].add_force_at_point(-u * t, pb, false);
+            }
+        }
+        // 3. Physics.
+        self.pipeline.step(
+            self.gravity,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+        self.time += self.dt;
+        // 4. Sensors.
+        self.measure_muscles();
+        self.read_sensors();
+    }
+
+    /// Path length and lengthening velocity of every muscle from the current state.
+    fn measure_muscles(&mut self) {
+        for m in &mut self.muscles {
+            let mut length = 0.0f64;
+            let mut velocity = 0.0f64;
+            for w in m.path.windows(2) {
+                let (ba, la) = w[0];
+                let (bb, lb) = w[1];
+                let ra = &self.bodies[ba];
+                let rb = &self.bodies[bb];
+                let pa = *ra.position() * la;
+                let pb = *rb.position() * lb;
+                let d = pb - pa;
+                let len = d.length();
+                length += len as f64;
+                if ba != bb && len > 1e-9 {
+                    let dv = rb.velocity_at_point(pb) - ra.velocity_at_point(pa);
+                    velocity += (dv.dot(d) / len) as f64;
+                }
+            }
+            m.length = length;
+            m.velocity = velocity;
+        }
+    }
+
+    fn contact_force(&self, collider: ColliderHandle) -> f64 {
+        let mut impulse = 0.0f64;
+        for pair in self.narrow_phase.contact_pairs_with(collider) {
+            if pair.has_any_active_contact() {
+                impulse += pair.total_impulse_magnitude() as f64;
+            }
+        }
+        impulse / self.dt
+    }
+
+    fn read_sensors(&mut self) {
+        let mut gf = [0.0f64; 2];
+        for &c in &self.robot_colliders {
+            for pair in self.narrow_phase.contact_pairs_with(c) {
+                if !pair.has_any_active_contact() {
+                    continue;
+                }
+                let j = pair.total_impulse();
+                // The impulse pushes collider2 along the normal, collider1 against it.
+                let s = if pair.collider2 == c { 1.0 } else { -1.0 };
+                gf[0] += s * j.x as f64 / self.dt;
+                gf[1] += s * j.y as f64 / self.dt;
+            }
+        }
+        self.ground_force = gf;
+        for id in SensorId::all() {
+            let leg = &self.legs[id.side().index()];
+            let chain = [self.pelvis, leg.thigh, leg.shank, leg.heel];
+            let v = match id.quantity() {
+                Quantity::HeelContact => self.contact_force(leg.heel_collider),
+                Quantity::ToeContact => self.contact_force(leg.toe_collider),
+                Quantity::Angle(j) => CLINICAL_SIGN[j] * rel_angle(&self.bodies, chain[j], chain[j + 1]),
+                Quantity::Velocity(j) => CLINICAL_SIGN[j] * rel_angvel(&self.bodies, chain[j], chain[j + 1]),
+                Quantity::MuscleLength(m) => self.muscles[m].length,
+                Quantity::MuscleTension(m) => self.muscles[m].model.tension(),
+            };
+            self.sensors[id.index()] = v;
+        }
+    }
+
+    /// A sensor's value after the last step (SI units; see [`crate::SensorKind`]).
+    pub fn sensor(&self, id: SensorId) -> f64 {
+        self.sensors[id.index()]
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The step, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Pelvis state `(x, y, pitch, vx)` of the hip axis: m, m, rad (counter-clockwise), m/s.
+    pub fn pelvis(&self) -> (f64, f64, f64, f64) {
+        let rb = &self.bodies[self.pelvis];
+        let t = rb.translation();
+        (t.x as f64, t.y as f64, rb.rotation().angle() as f64, rb.linvel().x as f64)
+    }
+
+    /// Joint angles per side (clinical convention, rad): `[[hip, knee, ankle, toe]; 2]`, left first.
+    pub fn joint_angles(&self) -> [[f64; 4]; 2] {
+        let mut out = [[0.0; 4]; 2];
+        for (o, leg) in out.iter_mut().zip(&self.legs) {
+            let chain = [self.pelvis, leg.thigh, leg.shank, leg.heel, leg.toe];
+            for j in 0..4 {
+                o[j] = CLINICAL_SIGN[j] * rel_angle(&self.bodies, chain[j], chain[j + 1]);
+            }
+        }
+        out
+    }
+
+    /// Total mass of the body as simulated (the sum over its rigid bodies), kg.
+    pub fn total_mass(&self) -> f64 {
+        self.robot_bodies.iter().map(|&b| self.bodies[b].mass() as f64).sum()
+    }
+
+    /// Every muscle's tension, N, in [`MuscleId`] order.
+    pub fn muscle_tensions(&self) -> [f64; NUM_MUSCLES] {
+        let mut t = [0.0; NUM_MUSCLES];
+        for (o, m) in t.iter_mut().zip(&self.muscles) {
+            *o = m.model.tension();
+        }
+        t
+    }
+
+    /// Total force of the terrain on the body during the last step, `[x, y]`, N.
+    pub fn ground_force(&self) -> [f64; 2] {
+        self.ground_force
+    }
+
+    /// The centre of mass of the whole body, m.
+    pub fn center_of_mass(&self) -> [f64; 2] {
+        let mut c = [0.0; 2];
+        let mut m = 0.0;
+        for &b in &self.robot_bodies {
+            let rb = &self.bodies[b];
+            let p = rb.center_of_mass();
+            let mb = rb.mass() as f64;
+            c[0] += p.x as f64 * mb;
+            c[1] += p.y as f64 * mb;
+            m += mb;
+        }
+        [c[0] / m, c[1] / m]
+    }
+
+    /// Whether the body has fallen: the hip axis is below `fall.height_fraction` of its launch
+    /// height above the local ground, or the pelvis pitch is more than `fall.pitch_deg` away
+    /// from its launch pitch, or the state is no longer finite.
+    pub fn fallen(&self) -> bool {
+        let (x, y, pitch, vx) = self.pelvis();
+        if !(x.is_finite() && y.is_finite() && pitch.is_finite() && vx.is_finite()) {
+            return true;
+        }
+        let h = y - self.terrain.height_at(x);
+        h < self.fall_height_fraction * self.launch_hip_height || (pitch - self.launch_pitch).abs() > self.fall_pitch
+    }
+
+    /// The launch height of the hip axis above the ground, m.
+    pub fn launch_hip_height(&self) -> f64 {
+        self.launch_hip_height
+    }
+
+    /// The lowest point of the feet relative to the ground under it, m (negative: sunk in).
+    pub fn foot_clearance(&self) -> f64 {
+        let mut low = f64::INFINITY;
+        for leg in &self.legs {
+            for c in [leg.heel_collider, leg.toe_collider] {
+                let Some(aabb) = collider_aabb(&self.bodies, &self.colliders, c) else {
+                    continue;
+                };
+                let g = self.terrain.height_at((aabb.mins.x as f64 + aabb.maxs.x as f64) / 2.0);
+                low = low.min(aabb.mins.y as f64 - g);
+            }
+        }
+        low
+    }
+
+    /// Segment endpoints for drawing.
+    pub fn pose(&self) -> Pose {
+        let w = |b: RigidBodyHandle, p: V2| -> [f64; 2] {
+            let q = *self.bodies[b].position() * p;
+            [q.x as f64, q.y as f64]
+        };
+        let [pw, ph, hb] = self.pelvis_geom;
+        let (x0, x1, y0, y1) = (-pw / 2.0, pw / 2.0, -hb, ph - hb);
+        let pelvis = [
+            w(self.pelvis, v2([x0, y0])),
+            w(self.pelvis, v2([x1, y0])),
+            w(self.pelvis, v2([x1, y1])),
+            w(self.pelvis, v2([x0, y1])),
+        ];
+        let fg = self.foot_geom;
+        let legs = self.legs.map(|leg| LegPose {
+            hip: w(leg.thigh, V2::ZERO),
+            knee: w(leg.shank, V2::ZERO),
+            ankle: w(leg.heel, V2::ZERO),
+            heel: w(leg.heel, fg.heel_back),
+            mtp: w(leg.heel, fg.heel_front),
+            toe: w(leg.toe, fg.toe_tip),
+            toe_top: w(leg.toe, fg.toe_top),
+        });
+        Pose {
+            time: self.time,
+            pelvis,
+            legs,
+        }
+    }
+
+    /// The terrain this body stands on.
+    pub fn terrain(&self) -> &Terrain {
+        &self.terrain
+    }
+}
+
+/// Rapier relative angle of a joint (0 hip, 1 knee, 2 ankle, 3 toe) from a launch posture.
+fn launch_rapier_angle(a: &LegAngles, joint: usize) -> f64 {
+    let clinical = [a.hip_deg, a.knee_deg, a.ankle_deg, a.toe_deg][joint].to_radians();
+    CLINICAL_SIGN[joint] * clinical
+}
+
+
+/// A robot collider's bounding box from its body's current pose (collider poses are only
+/// synchronised by the physics step).
+fn collider_aabb(bodies: &RigidBodySet, colliders: &ColliderSet, c: ColliderHandle) -> Option<Aabb> {
+    let col = colliders.get(c)?;
+    let parent = col.parent()?;
+    let local = *col.position_wrt_parent()?;
+    let pos = *bodies.get(parent)?.position() * local;
+    Some(col.shape().compute_aabb(&pos))
+}

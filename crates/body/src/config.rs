@@ -1,0 +1,495 @@
+//! The body description file (`networks/biped.body.toml`): serde types and validation.
+//!
+//! Units are SI (kg, m, s, N, V); fields ending in `_deg` are degrees. Every table
+//! rejects unknown fields, and [`BodyConfig::validate`] rejects values that would build a
+//! body that cannot be simulated, naming the offending field by its dotted path.
+
+use serde::Deserialize;
+use std::fmt;
+
+/// The embedded default body file: the same bytes as `networks/biped.body.toml`.
+pub(crate) const DEFAULT_BODY_TOML: &str = include_str!("../../../networks/biped.body.toml");
+
+/// An error in a body description or in building a body from it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BodyError {
+    /// The text is not valid TOML or does not fit the schema (unknown field, wrong type,
+    /// missing field). `line` and `column` are 1-based where the parser knows them.
+    Parse {
+        /// The parser's message; it names the offending field.
+        message: String,
+        /// 1-based line of the problem, if known.
+        line: Option<usize>,
+        /// 1-based column of the problem, if known.
+        column: Option<usize>,
+    },
+    /// A value is out of range or inconsistent.
+    Invalid {
+        /// Dotted path of the field, e.g. `thigh.mass` or `muscles.hip_flexor.path[1].segment`.
+        field: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// A terrain description that cannot be parsed.
+    Terrain(String),
+}
+
+impl fmt::Display for BodyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BodyError::Parse {
+                message,
+                line: Some(l),
+                column: Some(c),
+            } => write!(f, "body file {l}:{c}: {message}"),
+            BodyError::Parse { message, .. } => write!(f, "body file: {message}"),
+            BodyError::Invalid { field, message } => write!(f, "body file: `{field}`: {message}"),
+            BodyError::Terrain(m) => write!(f, "terrain: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for BodyError {}
+
+fn invalid(field: impl Into<String>, message: impl Into<String>) -> BodyError {
+    BodyError::Invalid {
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+/// The whole body description.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyConfig {
+    /// Integration settings.
+    pub sim: SimConfig,
+    /// Ground contact settings.
+    pub ground: GroundConfig,
+    /// The pelvis (the root of the multibody; no torso).
+    pub pelvis: PelvisConfig,
+    /// Both thighs.
+    pub thigh: SegmentConfig,
+    /// Both shanks.
+    pub shank: SegmentConfig,
+    /// Both two-part feet.
+    pub foot: FootConfig,
+    /// Hinge limits.
+    pub joints: JointLimits,
+    /// When the body counts as fallen.
+    pub fall: FallConfig,
+    /// The initial state.
+    pub launch: LaunchConfig,
+    /// The six muscles of each leg.
+    pub muscles: MusclesConfig,
+}
+
+/// Integration settings.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimConfig {
+    /// Physics and muscle step, s.
+    pub dt: f64,
+    /// rapier's `num_solver_iterations`: solver substeps per step.
+    pub solver_substeps: u32,
+    /// Gravitational acceleration, m/s² (pointing down).
+    pub gravity: f64,
+}
+
+/// Ground contact settings.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroundConfig {
+    /// Coulomb friction coefficient (foot and terrain use the same value).
+    pub friction: f64,
+    /// Natural frequency (Hz) of rapier's contact softness against the fixed terrain; this is
+    /// how the paper's foot compliance is approximated.
+    pub contact_frequency: f64,
+    /// Damping ratio of that contact softness.
+    pub contact_damping_ratio: f64,
+}
+
+/// The pelvis block.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PelvisConfig {
+    /// kg.
+    pub mass: f64,
+    /// Front-to-back extent, m.
+    pub width: f64,
+    /// Vertical extent, m.
+    pub height: f64,
+    /// Hip axis above the lower edge, m.
+    pub hip_above_bottom: f64,
+    /// Centre of mass above the hip axis, m (0: on the axis).
+    pub com_above_hip: f64,
+}
+
+/// A thigh or shank: a uniform rod.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentConfig {
+    /// kg.
+    pub mass: f64,
+    /// Joint-to-joint length, m.
+    pub length: f64,
+    /// Collision capsule diameter, m.
+    pub width: f64,
+}
+
+/// The two-part foot.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FootConfig {
+    /// Heel's back edge to toe tip, m.
+    pub length: f64,
+    /// Heel's back edge to the heel–toe hinge, m.
+    pub heel_length: f64,
+    /// Thickness of both blocks, m.
+    pub height: f64,
+    /// Ankle axis above the sole, m.
+    pub ankle_height: f64,
+    /// Ankle axis in front of the heel's back edge, m.
+    pub ankle_forward: f64,
+    /// kg.
+    pub heel_mass: f64,
+    /// kg.
+    pub toe_mass: f64,
+    /// Linear spring across the heel–toe hinge, N/m.
+    pub spring_stiffness: f64,
+    /// Linear damper across the hinge, N·s/m.
+    pub spring_damping: f64,
+    /// Lever arm that converts the linear spring and damper to the hinge, m.
+    pub spring_lever: f64,
+}
+
+/// Hinge limits, clinical convention, degrees `[min, max]`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointLimits {
+    /// Hip flexion.
+    pub hip_deg: [f64; 2],
+    /// Knee flexion.
+    pub knee_deg: [f64; 2],
+    /// Ankle dorsiflexion.
+    pub ankle_deg: [f64; 2],
+    /// Toe dorsiflexion relative to the heel block.
+    pub toe_deg: [f64; 2],
+}
+
+/// Fall criteria.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FallConfig {
+    /// Fallen when the hip axis is below this fraction of its launch height above the ground.
+    pub height_fraction: f64,
+    /// Fallen when the pelvis pitch differs from the launch pitch by more than this, degrees.
+    pub pitch_deg: f64,
+}
+
+/// The launch state.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LaunchConfig {
+    /// Initial forward velocity of every segment, m/s.
+    pub forward_velocity: f64,
+    /// Pelvis pitch, degrees, counter-clockwise (nose up when walking to +x) positive.
+    pub pelvis_pitch_deg: f64,
+    /// Lowest body point above the ground at launch, m.
+    pub clearance: f64,
+    /// Left leg joint angles.
+    pub left: LegAngles,
+    /// Right leg joint angles.
+    pub right: LegAngles,
+}
+
+/// One leg's joint angles, clinical convention, degrees.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LegAngles {
+    /// Hip flexion.
+    pub hip_deg: f64,
+    /// Knee flexion.
+    pub knee_deg: f64,
+    /// Ankle dorsiflexion.
+    pub ankle_deg: f64,
+    /// Toe dorsiflexion relative to the heel block.
+    pub toe_deg: f64,
+}
+
+/// The six muscles of a leg, by name.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MusclesConfig {
+    /// Hip flexor.
+    pub hip_flexor: MuscleConfig,
+    /// Hip extensor.
+    pub hip_extensor: MuscleConfig,
+    /// Knee flexor.
+    pub knee_flexor: MuscleConfig,
+    /// Knee extensor.
+    pub knee_extensor: MuscleConfig,
+    /// Ankle dorsiflexor.
+    pub ankle_dorsiflexor: MuscleConfig,
+    /// Ankle plantarflexor.
+    pub ankle_plantarflexor: MuscleConfig,
+}
+
+impl MusclesConfig {
+    /// The muscles in the canonical order of [`crate::MUSCLE_KINDS`].
+    pub fn in_order(&self) -> [&MuscleConfig; 6] {
+        [
+            &self.hip_flexor,
+            &self.hip_extensor,
+            &self.knee_flexor,
+            &self.knee_extensor,
+            &self.ankle_dorsiflexor,
+            &self.ankle_plantarflexor,
+        ]
+    }
+}
+
+/// One linear Hill muscle (AnimatLab parameters).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MuscleConfig {
+    /// Attachment points from origin to insertion; the ones between are via points.
+    pub path: Vec<Attachment>,
+    /// Rest length x*, m.
+    pub rest_length: f64,
+    /// Width of the length–tension parabola, m.
+    pub l_width: f64,
+    /// Series elastic stiffness, N/m.
+    pub kse: f64,
+    /// Parallel elastic stiffness, N/m.
+    pub kpe: f64,
+    /// Parallel damping B, N·s/m.
+    pub damping: f64,
+    /// Output tension limit, N.
+    pub max_tension: f64,
+    /// Stimulus–tension sigmoid.
+    pub stimulus: StimulusConfig,
+}
+
+/// AnimatLab's stimulus–tension sigmoid: `max(0, amplitude / (1 + exp(steepness·(mid − V))) + offset)`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StimulusConfig {
+    /// Membrane voltage of half amplitude, V.
+    pub mid: f64,
+    /// Amplitude B, N.
+    pub amplitude: f64,
+    /// Steepness C, 1/V.
+    pub steepness: f64,
+    /// Offset D, N.
+    pub offset: f64,
+}
+
+impl StimulusConfig {
+    /// Active force (N) for a membrane voltage `v` (V).
+    pub fn force(&self, v: f64) -> f64 {
+        let s = self.amplitude / (1.0 + libm::exp(self.steepness * (self.mid - v))) + self.offset;
+        s.max(0.0)
+    }
+
+    /// The largest active force the sigmoid can give, N (its limit for large V).
+    pub fn max_force(&self) -> f64 {
+        (self.amplitude + self.offset).max(0.0)
+    }
+}
+
+/// A muscle attachment point.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Attachment {
+    /// Segment name: `pelvis`, `thigh`, `shank`, `heel` or `toe` (the muscle's own leg).
+    pub segment: String,
+    /// Point in the segment's frame, m.
+    pub at: [f64; 2],
+}
+
+impl Default for BodyConfig {
+    /// The paper's biped, parsed from the embedded `networks/biped.body.toml`.
+    fn default() -> Self {
+        // The embedded file is part of the crate and is checked by the tests; failing to
+        // parse it is a build defect, not a user error.
+        BodyConfig::from_toml_str(DEFAULT_BODY_TOML).expect("embedded networks/biped.body.toml is valid")
+    }
+}
+
+fn check_pos(field: &str, v: f64) -> Result<(), BodyError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("must be positive, got {v}")))
+    }
+}
+
+fn check_nonneg(field: &str, v: f64) -> Result<(), BodyError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("must be zero or positive, got {v}")))
+    }
+}
+
+fn check_finite(field: &str, v: f64) -> Result<(), BodyError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("must be a finite number, got {v}")))
+    }
+}
+
+fn check_range(field: &str, r: [f64; 2]) -> Result<(), BodyError> {
+    check_finite(field, r[0])?;
+    check_finite(field, r[1])?;
+    if r[0] < r[1] {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("needs min < max, got [{}, {}]", r[0], r[1])))
+    }
+}
+
+/// Segment names a muscle may attach to.
+pub(crate) const SEGMENTS: [&str; 5] = ["pelvis", "thigh", "shank", "heel", "toe"];
+
+impl BodyConfig {
+    /// Parses and validates a body description.
+    pub fn from_toml_str(text: &str) -> Result<BodyConfig, BodyError> {
+        let cfg: BodyConfig = toml::from_str(text).map_err(|e| {
+            let (line, column) = match e.span() {
+                Some(span) => {
+                    let before = &text[..span.start.min(text.len())];
+                    let line = before.matches('\n').count() + 1;
+                    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+                    (Some(line), Some(col))
+                }
+                None => (None, None),
+            };
+            BodyError::Parse {
+                message: e.message().to_string(),
+                line,
+                column,
+            }
+        })?;
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
+    /// Checks every value; the error names the first bad field.
+    pub fn validate(&self) -> Result<(), BodyError> {
+        let s = &self.sim;
+        check_pos("sim.dt", s.dt)?;
+        if s.dt > 0.01 {
+            return Err(invalid("sim.dt", format!("{} s is too large for the explicit muscle coupling (at most 0.01 s)", s.dt)));
+        }
+        if s.solver_substeps == 0 || s.solver_substeps > 64 {
+            return Err(invalid("sim.solver_substeps", format!("must be 1..=64, got {}", s.solver_substeps)));
+        }
+        check_nonneg("sim.gravity", s.gravity)?;
+        let g = &self.ground;
+        check_nonneg("ground.friction", g.friction)?;
+        check_pos("ground.contact_frequency", g.contact_frequency)?;
+        check_nonneg("ground.contact_damping_ratio", g.contact_damping_ratio)?;
+        let p = &self.pelvis;
+        check_pos("pelvis.mass", p.mass)?;
+        check_pos("pelvis.width", p.width)?;
+        check_pos("pelvis.height", p.height)?;
+        check_nonneg("pelvis.hip_above_bottom", p.hip_above_bottom)?;
+        if p.hip_above_bottom > p.height {
+            return Err(invalid("pelvis.hip_above_bottom", "the hip axis must lie within the pelvis height"));
+        }
+        check_finite("pelvis.com_above_hip", p.com_above_hip)?;
+        for (name, seg) in [("thigh", &self.thigh), ("shank", &self.shank)] {
+            check_pos(&format!("{name}.mass"), seg.mass)?;
+            check_pos(&format!("{name}.length"), seg.length)?;
+            check_pos(&format!("{name}.width"), seg.width)?;
+        }
+        let f = &self.foot;
+        check_pos("foot.length", f.length)?;
+        check_pos("foot.heel_length", f.heel_length)?;
+        if f.heel_length >= f.length {
+            return Err(invalid("foot.heel_length", "must be shorter than foot.length (the toe needs a length)"));
+        }
+        check_pos("foot.height", f.height)?;
+        check_pos("foot.ankle_height", f.ankle_height)?;
+        check_nonneg("foot.ankle_forward", f.ankle_forward)?;
+        if f.ankle_forward > f.heel_length {
+            return Err(invalid("foot.ankle_forward", "the ankle must lie above the heel block"));
+        }
+        check_pos("foot.heel_mass", f.heel_mass)?;
+        check_pos("foot.toe_mass", f.toe_mass)?;
+        check_nonneg("foot.spring_stiffness", f.spring_stiffness)?;
+        check_nonneg("foot.spring_damping", f.spring_damping)?;
+        check_pos("foot.spring_lever", f.spring_lever)?;
+        let j = &self.joints;
+        check_range("joints.hip_deg", j.hip_deg)?;
+        check_range("joints.knee_deg", j.knee_deg)?;
+        check_range("joints.ankle_deg", j.ankle_deg)?;
+        check_range("joints.toe_deg", j.toe_deg)?;
+        let fa = &self.fall;
+        if !(fa.height_fraction.is_finite() && fa.height_fraction > 0.0 && fa.height_fraction < 1.0) {
+            return Err(invalid("fall.height_fraction", format!("must be in (0, 1), got {}", fa.height_fraction)));
+        }
+        check_pos("fall.pitch_deg", fa.pitch_deg)?;
+        let l = &self.launch;
+        check_finite("launch.forward_velocity", l.forward_velocity)?;
+        check_finite("launch.pelvis_pitch_deg", l.pelvis_pitch_deg)?;
+        check_nonneg("launch.clearance", l.clearance)?;
+        for (side, a) in [("left", &l.left), ("right", &l.right)] {
+            for (jn, v, lim) in [
+                ("hip_deg", a.hip_deg, j.hip_deg),
+                ("knee_deg", a.knee_deg, j.knee_deg),
+                ("ankle_deg", a.ankle_deg, j.ankle_deg),
+                ("toe_deg", a.toe_deg, j.toe_deg),
+            ] {
+                let field = format!("launch.{side}.{jn}");
+                check_finite(&field, v)?;
+                if v < lim[0] || v > lim[1] {
+                    return Err(invalid(field, format!("{v} is outside the joint limits [{}, {}]", lim[0], lim[1])));
+                }
+            }
+        }
+        for (name, m) in crate::MUSCLE_KINDS.iter().zip(self.muscles.in_order()) {
+            let pre = format!("muscles.{name}");
+            if m.path.len() < 2 {
+                return Err(invalid(format!("{pre}.path"), "needs at least two attachment points"));
+            }
+            for (i, a) in m.path.iter().enumerate() {
+                if !SEGMENTS.contains(&a.segment.as_str()) {
+                    return Err(invalid(
+                        format!("{pre}.path[{i}].segment"),
+                        format!("no segment named `{}` (segments: {})", a.segment, SEGMENTS.join(", ")),
+                    ));
+                }
+                check_finite(&format!("{pre}.path[{i}].at"), a.at[0])?;
+                check_finite(&format!("{pre}.path[{i}].at"), a.at[1])?;
+            }
+            if m.path.iter().all(|a| a.segment == m.path[0].segment) {
+                return Err(invalid(format!("{pre}.path"), "all attachments are on one segment: the muscle would cross no joint"));
+            }
+            check_pos(&format!("{pre}.rest_length"), m.rest_length)?;
+            check_pos(&format!("{pre}.l_width"), m.l_width)?;
+            check_pos(&format!("{pre}.kse"), m.kse)?;
+            check_nonneg(&format!("{pre}.kpe"), m.kpe)?;
+            check_pos(&format!("{pre}.damping"), m.damping)?;
+            check_pos(&format!("{pre}.max_tension"), m.max_tension)?;
+            check_finite(&format!("{pre}.stimulus.mid"), m.stimulus.mid)?;
+            check_nonneg(&format!("{pre}.stimulus.amplitude"), m.stimulus.amplitude)?;
+            check_finite(&format!("{pre}.stimulus.steepness"), m.stimulus.steepness)?;
+            check_finite(&format!("{pre}.stimulus.offset"), m.stimulus.offset)?;
+        }
+        Ok(())
+    }
+
+    /// Total mass, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.pelvis.mass + 2.0 * (self.thigh.mass + self.shank.mass + self.foot.heel_mass + self.foot.toe_mass)
+    }
+
+    /// Leg length (hip to ankle), m.
+    pub fn leg_length(&self) -> f64 {
+        self.thigh.length + self.shank.length
+    }
+}

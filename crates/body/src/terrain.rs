@@ -1,0 +1,245 @@
+//! Terrain: flat ground, a slope that starts at some distance, box obstacles, and any
+//! combination. Distances are along x from the launch position of the hip axis (x = 0),
+//! metres; slope angles are degrees, positive uphill in the walking direction (+x).
+//!
+//! Text form (used by the command line and written back into run summaries):
+//! `flat`, `obstacle` (45 mm high at 1.5 m), `obstacle:DIST`, `obstacle:DIST:HEIGHT`,
+//! `slope:DEG` (starting at 1 m), `slope:DEG:START`, joined with `+`
+//! (`slope:5+obstacle:3.0`). [`Terrain`]'s `Display` writes the canonical form, which parses
+//! back to the same value.
+
+use crate::config::BodyError;
+use std::fmt;
+use std::str::FromStr;
+
+/// Default obstacle height: 45 mm, about 5 % of the leg length (the paper's obstacle).
+pub const DEFAULT_OBSTACLE_HEIGHT: f64 = 0.045;
+/// Default obstacle distance, m.
+pub const DEFAULT_OBSTACLE_DISTANCE: f64 = 1.5;
+/// Default distance at which a slope starts, m.
+pub const DEFAULT_SLOPE_START: f64 = 1.0;
+/// Length of an obstacle along the ground, m.
+pub const OBSTACLE_LENGTH: f64 = 0.10;
+/// Steepest slope accepted, degrees.
+pub const MAX_SLOPE_DEG: f64 = 30.0;
+
+/// A box on the ground.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Obstacle {
+    /// Distance of its near edge from the launch position, m.
+    pub distance: f64,
+    /// Height, m.
+    pub height: f64,
+}
+
+/// The ground the biped walks on.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Terrain {
+    /// Slope angle after `slope_start`, degrees (0: flat).
+    pub slope_deg: f64,
+    /// Where the slope starts, m.
+    pub slope_start: f64,
+    /// Obstacles, in the order given.
+    pub obstacles: Vec<Obstacle>,
+}
+
+impl Terrain {
+    /// Flat ground.
+    pub fn flat() -> Terrain {
+        Terrain::default()
+    }
+
+    /// Ground height at `x` (without obstacles), m.
+    pub fn height_at(&self, x: f64) -> f64 {
+        if self.slope_deg == 0.0 || x <= self.slope_start {
+            0.0
+        } else {
+            (x - self.slope_start) * libm::tan(self.slope_deg.to_radians())
+        }
+    }
+
+    /// Surface angle at `x`, radians.
+    pub fn angle_at(&self, x: f64) -> f64 {
+        if x <= self.slope_start {
+            0.0
+        } else {
+            self.slope_deg.to_radians()
+        }
+    }
+
+    /// The ground profile from `x0` to `x1` as a polyline (obstacles not included), for drawing.
+    pub fn profile(&self, x0: f64, x1: f64) -> Vec<[f64; 2]> {
+        let mut xs = vec![x0, x1];
+        if self.slope_deg != 0.0 && self.slope_start > x0 && self.slope_start < x1 {
+            xs.push(self.slope_start);
+        }
+        xs.sort_by(f64::total_cmp);
+        let mut pts: Vec<[f64; 2]> = xs.iter().map(|&x| [x, self.height_at(x)]).collect();
+        pts.dedup();
+        pts
+    }
+
+    /// The four corners of an obstacle (near-bottom, far-bottom, far-top, near-top), m.
+    pub fn obstacle_corners(&self, o: &Obstacle) -> [[f64; 2]; 4] {
+        let a = self.angle_at(o.distance + 1e-9);
+        let (s, c) = (libm::sin(a), libm::cos(a));
+        let p0 = [o.distance, self.height_at(o.distance)];
+        let along = [c * OBSTACLE_LENGTH, s * OBSTACLE_LENGTH];
+        let up = [-s * o.height, c * o.height];
+        [
+            p0,
+            [p0[0] + along[0], p0[1] + along[1]],
+            [p0[0] + along[0] + up[0], p0[1] + along[1] + up[1]],
+            [p0[0] + up[0], p0[1] + up[1]],
+        ]
+    }
+
+    fn check(&self) -> Result<(), BodyError> {
+        if !self.slope_deg.is_finite() || self.slope_deg.abs() > MAX_SLOPE_DEG {
+            return Err(BodyError::Terrain(format!(
+                "slope {} degrees is out of range (at most {MAX_SLOPE_DEG} either way)",
+                self.slope_deg
+            )));
+        }
+        if !self.slope_start.is_finite() || self.slope_start < 0.0 {
+            return Err(BodyError::Terrain(format!(
+                "slope start {} m must be zero or positive",
+                self.slope_start
+            )));
+        }
+        for o in &self.obstacles {
+            if !o.distance.is_finite() || o.distance <= 0.0 {
+                return Err(BodyError::Terrain(format!("obstacle distance {} m must be positive", o.distance)));
+            }
+            if !o.height.is_finite() || o.height <= 0.0 || o.height > 0.5 {
+                return Err(BodyError::Terrain(format!(
+                    "obstacle height {} m must be in (0, 0.5]",
+                    o.height
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn num(part: &str, what: &str, s: &str) -> Result<f64, BodyError> {
+    s.trim().parse::<f64>().map_err(|_| {
+        BodyError::Terrain(format!("`{part}`: {what} `{s}` is not a number"))
+    })
+}
+
+const SYNTAX: &str = "expected `flat`, `obstacle[:DIST[:HEIGHT]]` or `slope:DEG[:START]`, joined with `+`";
+
+impl FromStr for Terrain {
+    type Err = BodyError;
+
+    fn from_str(s: &str) -> Result<Terrain, BodyError> {
+        let mut t = Terrain::flat();
+        let mut have_slope = false;
+        if s.trim().is_empty() {
+            return Err(BodyError::Terrain(format!("empty terrain; {SYNTAX}")));
+        }
+        for part in s.split('+') {
+            let part = part.trim();
+            let mut it = part.split(':');
+            let kind = it.next().unwrap_or("").trim();
+            let args: Vec<&str> = it.collect();
+            match kind {
+                "flat" if args.is_empty() => {}
+                "obstacle" if args.len() <= 2 => {
+                    let distance = match args.first() {
+                        Some(a) => num(part, "distance", a)?,
+                        None => DEFAULT_OBSTACLE_DISTANCE,
+                    };
+                    let height = match args.get(1) {
+                        Some(a) => num(part, "height", a)?,
+                        None => DEFAULT_OBSTACLE_HEIGHT,
+                    };
+                    t.obstacles.push(Obstacle { distance, height });
+                }
+                "slope" if !args.is_empty() && args.len() <= 2 => {
+                    if have_slope {
+                        return Err(BodyError::Terrain(format!("`{s}`: only one slope is allowed")));
+                    }
+                    have_slope = true;
+                    t.slope_deg = num(part, "angle", args[0])?;
+                    t.slope_start = match args.get(1) {
+                        Some(a) => num(part, "start", a)?,
+                        None => DEFAULT_SLOPE_START,
+                    };
+                }
+                "slope" => {
+                    return Err(BodyError::Terrain(format!(
+                        "`{part}`: a slope needs an angle in degrees, e.g. `slope:5`"
+                    )))
+                }
+                _ => return Err(BodyError::Terrain(format!("unknown terrain `{part}`; {SYNTAX}"))),
+            }
+        }
+        t.check()?;
+        Ok(t)
+    }
+}
+
+impl fmt::Display for Terrain {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut parts = Vec::new();
+        if self.slope_deg != 0.0 {
+            parts.push(format!("slope:{}:{}", self.slope_deg, self.slope_start));
+        }
+        for o in &self.obstacles {
+            parts.push(format!("obstacle:{}:{}", o.distance, o.height));
+        }
+        if parts.is_empty() {
+            parts.push("flat".to_string());
+        }
+        f.write_str(&parts.join("+"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_the_documented_forms() {
+        assert_eq!("flat".parse::<Terrain>().unwrap(), Terrain::flat());
+        let o: Terrain = "obstacle".parse().unwrap();
+        assert_eq!(o.obstacles, vec![Obstacle { distance: 1.5, height: 0.045 }]);
+        let o: Terrain = "obstacle:2.0".parse().unwrap();
+        assert_eq!(o.obstacles[0].distance, 2.0);
+        let s: Terrain = "slope:-5".parse().unwrap();
+        assert_eq!((s.slope_deg, s.slope_start), (-5.0, 1.0));
+        let c: Terrain = "slope:5:2 + obstacle:3:0.03".parse().unwrap();
+        assert_eq!(c.slope_deg, 5.0);
+        assert_eq!(c.slope_start, 2.0);
+        assert_eq!(c.obstacles, vec![Obstacle { distance: 3.0, height: 0.03 }]);
+        for t in [Terrain::flat(), o, s, c] {
+            assert_eq!(t.to_string().parse::<Terrain>().unwrap(), t);
+        }
+    }
+
+    #[test]
+    fn bad_terrain_gets_a_clear_error() {
+        for (text, needle) in [
+            ("hills", "unknown terrain `hills`"),
+            ("slope", "needs an angle"),
+            ("slope:steep", "angle `steep` is not a number"),
+            ("slope:80", "out of range"),
+            ("obstacle:-1", "must be positive"),
+            ("obstacle:1:2:3", "unknown terrain"),
+            ("slope:5+slope:3", "only one slope"),
+            ("", "empty terrain"),
+        ] {
+            let e = text.parse::<Terrain>().unwrap_err().to_string();
+            assert!(e.contains(needle), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn slope_height() {
+        let s: Terrain = "slope:5:1".parse().unwrap();
+        assert_eq!(s.height_at(0.5), 0.0);
+        assert!((s.height_at(2.0) - 5f64.to_radians().tan()).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,226 @@
+//! Whole-body tests: masses, standing under a test-only muscle feedback, collapse without
+//! muscles, contact forces, determinism and body-file errors.
+
+use spinal_body::{
+    BodyConfig, BodyError, Biped, LegAngles, LinearHill, MuscleId, MuscleModel, SensorId, Side, Terrain,
+};
+
+/// A standing posture: knees slightly bent so the muscles, not the joint limits, carry the body.
+fn standing_config() -> BodyConfig {
+    let mut cfg = BodyConfig::default();
+    let leg = LegAngles { hip_deg: 10.0, knee_deg: 15.0, ankle_deg: 5.0, toe_deg: 0.0 };
+    cfg.launch.left = leg;
+    cfg.launch.right = leg;
+    cfg.launch.forward_velocity = 0.0;
+    cfg.launch.clearance = 0.0;
+    cfg
+}
+
+/// TEST-ONLY posture feedback: a joint-angle PD law whose output is split into the agonist's
+/// and the antagonist's activation. It exists to show that the muscles can hold the body; it
+/// is not part of the product (the product's only controller is the neural network).
+struct MusclePd {
+    target: [[f64; 3]; 2],
+    kp: f64,
+    kd: f64,
+}
+
+impl MusclePd {
+    fn new(cfg: &BodyConfig) -> MusclePd {
+        let t = |a: &LegAngles| [a.hip_deg.to_radians(), a.knee_deg.to_radians(), a.ankle_deg.to_radians()];
+        MusclePd { target: [t(&cfg.launch.left), t(&cfg.launch.right)], kp: 6.0, kd: 0.3 }
+    }
+
+    fn apply(&self, b: &mut Biped) {
+        let joints = [("hip", "hip_flexor", "hip_extensor"), ("knee", "knee_flexor", "knee_extensor"), (
+            "ankle",
+            "ankle_dorsiflexor",
+            "ankle_plantarflexor",
+        )];
+        for side in Side::BOTH {
+            for (j, (joint, pos, neg)) in joints.iter().enumerate() {
+                let angle = b.sensor(SensorId::of(&format!("{joint}_angle"), side).unwrap());
+                let vel = b.sensor(SensorId::of(&format!("{joint}_velocity"), side).unwrap());
+                let u = self.kp * (self.target[side as usize][j] - angle) - self.kd * vel;
+                b.set_activation(MuscleId::of(pos, side).unwrap(), u.max(0.0));
+                b.set_activation(MuscleId::of(neg, side).unwrap(), (-u).max(0.0));
+            }
+        }
+    }
+}
+
+fn contact_sum(b: &Biped) -> f64 {
+    Side::BOTH
+        .iter()
+        .map(|&s| {
+            b.sensor(SensorId::of("heel_contact", s).unwrap()) + b.sensor(SensorId::of("toe_contact", s).unwrap())
+        })
+        .sum()
+}
+
+#[test]
+fn masses_sum_to_50_kg_and_the_leg_is_084_m() {
+    let cfg = BodyConfig::default();
+    assert!((cfg.total_mass() - 50.0).abs() < 1e-9, "{}", cfg.total_mass());
+    assert!((cfg.leg_length() - 0.84).abs() < 1e-12);
+    let b = Biped::new(&cfg, &Terrain::flat()).unwrap();
+    // The mass rapier simulates, summed over the rigid bodies.
+    assert!((b.total_mass() - 50.0).abs() < 1e-4, "{}", b.total_mass());
+    let p = b.pose();
+    for leg in p.legs {
+        let hk = ((leg.hip[0] - leg.knee[0]).powi(2) + (leg.hip[1] - leg.knee[1]).powi(2)).sqrt();
+        let ka = ((leg.knee[0] - leg.ankle[0]).powi(2) + (leg.knee[1] - leg.ankle[1]).powi(2)).sqrt();
+        assert!((hk + ka - 0.84).abs() < 1e-5, "{hk} + {ka}");
+    }
+}
+
+#[test]
+fn launch_state_is_mid_stride_with_forward_velocity() {
+    let cfg = BodyConfig::default();
+    let b = Biped::new(&cfg, &Terrain::flat()).unwrap();
+    let (_, y, pitch, vx) = b.pelvis();
+    assert!((vx - cfg.launch.forward_velocity).abs() < 1e-6);
+    assert!(pitch.abs() < 1e-6);
+    assert!(y > 0.8 && y < 0.95, "hip height {y}");
+    let a = b.joint_angles();
+    assert!((a[0][0] - cfg.launch.left.hip_deg.to_radians()).abs() < 1e-5);
+    assert!((a[1][1] - cfg.launch.right.knee_deg.to_radians()).abs() < 1e-5);
+    assert!((b.foot_clearance() - cfg.launch.clearance).abs() < 1e-5, "{}", b.foot_clearance());
+    assert!(!b.fallen());
+}
+
+#[test]
+fn muscle_feedback_holds_it_standing_for_5_s_with_ground_force_equal_to_weight() {
+    let cfg = standing_config();
+    let mut b = Biped::new(&cfg, &Terrain::flat()).unwrap();
+    let pd = MusclePd::new(&cfg);
+    let weight = b.total_mass() * cfg.sim.gravity;
+    let h0 = b.pelvis().1;
+    let steps = (5.0 / cfg.sim.dt).round() as usize;
+    let (mut gy, mut cs, mut n) = (0.0, 0.0, 0);
+    let mut min_h = f64::INFINITY;
+    for i in 0..steps {
+        pd.apply(&mut b);
+        b.step();
+        assert!(!b.fallen(), "fell at {:.3} s", b.time());
+        min_h = min_h.min(b.pelvis().1);
+        if i >= steps - 1000 {
+            gy += b.ground_force()[1];
+            cs += contact_sum(&b);
+            n += 1;
+        }
+    }
+    let (gy, cs) = (gy / n as f64, cs / n as f64);
+    let (x, y, pitch, _) = b.pelvis();
+    println!(
+        "standing 5 s: mean vertical ground force over the last 1 s {gy:.2} N (m g = {weight:.2} N), \
+         contact sensors {cs:.2} N, hip {h0:.4} -> {y:.4} m (min {min_h:.4}), x {x:.4} m, pitch {:.3} deg, \
+         foot sink {:.2} mm",
+        pitch.to_degrees(),
+        -1000.0 * b.foot_clearance()
+    );
+    assert!((gy - weight).abs() < 0.01 * weight, "vertical ground force {gy} vs {weight}");
+    assert!((cs - weight).abs() < 0.01 * weight, "contact sensors {cs} vs {weight}");
+    assert!(y > 0.95 * h0, "sagged from {h0} to {y}");
+}
+
+#[test]
+fn without_muscles_it_collapses() {
+    let cfg = standing_config();
+    let mut b = Biped::new(&cfg, &Terrain::flat()).unwrap();
+    for _ in 0..3000 {
+        b.step();
+        if b.fallen() {
+            break;
+        }
+    }
+    assert!(b.fallen(), "still up at {:.3} s, pelvis {:?}", b.time(), b.pelvis());
+}
+
+#[test]
+fn single_muscle_steady_state_matches_closed_form() {
+    let cfg = BodyConfig::default();
+    let c = &cfg.muscles.knee_extensor;
+    let mut m = LinearHill::new(c);
+    let x = c.rest_length - 0.02;
+    let a = 0.4;
+    for _ in 0..5000 {
+        m.update(x, 0.0, a, 1e-3);
+    }
+    let tl = 1.0 - (0.02 / c.l_width).powi(2);
+    let closed = (c.kpe * (x - c.rest_length) + tl * a * c.stimulus.max_force()) / (1.0 + c.kpe / c.kse);
+    assert!((m.tension() - closed).abs() <= 1e-9 * closed, "{} vs {closed}", m.tension());
+}
+
+#[test]
+fn motor_voltage_goes_through_the_stimulus_sigmoid() {
+    let cfg = BodyConfig::default();
+    let mut b = Biped::new(&cfg, &Terrain::flat()).unwrap();
+    let id = MuscleId::from_name("hip_flexor[L]").unwrap();
+    b.set_motor_voltage(id, -0.060);
+    assert!(b.activation(id).abs() < 1e-3, "{}", b.activation(id));
+    b.set_motor_voltage(id, -0.055);
+    let st = cfg.muscles.hip_flexor.stimulus;
+    let expect = (st.amplitude / 2.0 + st.offset) / st.max_force();
+    assert!((b.activation(id) - expect).abs() < 1e-12);
+    b.set_motor_voltage(id, 0.0);
+    assert!(b.activation(id) > 0.99);
+    b.set_motor_voltage(id, f64::NAN);
+    assert_eq!(b.activation(id), 0.0);
+}
+
+#[test]
+fn two_runs_are_bit_identical() {
+    let run = || {
+        let cfg = BodyConfig::default();
+        let mut b = Biped::new(&cfg, &"obstacle:0.5".parse().unwrap()).unwrap();
+        let ids: Vec<MuscleId> = MuscleId::all().collect();
+        let mut trace = Vec::new();
+        for i in 0..800 {
+            for (k, &m) in ids.iter().enumerate() {
+                b.set_activation(m, 0.5 + 0.5 * ((i as f64) * 0.01 + k as f64).sin());
+            }
+            b.step();
+            trace.extend(SensorId::all().map(|s| b.sensor(s).to_bits()));
+            let (x, y, p, v) = b.pelvis();
+            trace.extend([x, y, p, v].map(f64::to_bits));
+        }
+        trace
+    };
+    assert!(run() == run());
+}
+
+#[test]
+fn bad_body_files_name_the_field() {
+    let good = include_str!("../../../networks/biped.body.toml");
+    let cases = [
+        (good.replace("mass = 8.0", "mass = -8.0"), "thigh.mass"),
+        (good.replace("heel_mass = 0.4", "heel_mas = 0.4"), "heel_mas"),
+        (good.replace("segment = \"shank\", at = [-0.03, -0.08]", "segment = \"shin\", at = [-0.03, -0.08]"), "muscles.knee_flexor.path[1].segment"),
+        (good.replace("[muscles.ankle_dorsiflexor]", "[muscles.ankle_dorsiflexr]"), "ankle_dorsiflexr"),
+        (good.replace("dt = 0.001", "dt = \"fast\""), "dt"),
+        (good.replace("knee_deg = 5.0", "knee_deg = 170.0"), "launch.left.knee_deg"),
+    ];
+    for (text, field) in cases {
+        let e = BodyConfig::from_toml_str(&text).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains(field), "expected `{field}` in: {msg}");
+        if let BodyError::Parse { line, .. } = e {
+            assert!(line.is_some(), "{msg}");
+        }
+    }
+    assert_eq!(BodyConfig::from_toml_str(good).unwrap(), BodyConfig::default());
+}
+
+#[test]
+fn builds_on_every_terrain() {
+    let cfg = BodyConfig::default();
+    for t in ["flat", "obstacle", "obstacle:2.0", "slope:5", "slope:-5", "slope:5+obstacle:3"] {
+        let terrain: Terrain = t.parse().unwrap();
+        let mut b = Biped::new(&cfg, &terrain).unwrap();
+        for _ in 0..50 {
+            b.step();
+        }
+        assert!(b.pelvis().1.is_finite(), "{t}");
+    }
+}
