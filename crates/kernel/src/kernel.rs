@@ -31,6 +31,19 @@ pub(crate) struct Classes {
     pub(crate) stp_mult: Vec<bool>,
 }
 
+/// Heap memory held by a [`Kernel`], by part (bytes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MemoryUse {
+    /// Number of spiking synapses.
+    pub synapses: usize,
+    /// The CSR tables (targets, weights, delays, plasticity state, row offsets).
+    pub synapse_table_bytes: usize,
+    /// The delay rings (largest delay × classes × neurons × 8).
+    pub ring_bytes: usize,
+    /// Per-neuron parameters and state, including the pooled conductances.
+    pub neuron_bytes: usize,
+}
+
 /// A network ready to integrate. See the crate docs for the models and the order of events
 /// within a step.
 #[derive(Clone, Debug)]
@@ -324,11 +337,32 @@ impl Kernel {
         self.pool[class.index() * self.n + post.index()]
     }
 
-    /// Heap memory held by the spiking-synapse tables and delay rings, and the number of
-    /// spiking synapses, so that callers can report bytes per synapse.
-    pub fn synapse_memory(&self) -> (usize, usize) {
-        let bytes = self.plain.heap_bytes() + self.stp.heap_bytes() + self.rings.buf.len() * 8;
-        (bytes, self.plain.target.len() + self.stp.target.len())
+    fn neuron_bytes(&self) -> usize {
+        use std::mem::size_of_val as b;
+        let p = &self.p;
+        let params = [
+            &p.dt_over_c, &p.g_leak, &p.j_const, &p.d_leak, &p.e_rest, &p.v_reset, &p.v_peak,
+            &p.v_init, &p.theta0, &p.acc_rel, &p.acc_d, &p.noise_amp,
+        ];
+        let state = [&self.j_base, &self.v, &self.v_out, &self.theta, &self.ex_g, &self.ex_j, &self.pool];
+        params.iter().chain(state.iter()).map(|v| b(v.as_slice())).sum::<usize>()
+            + b(p.ref_steps.as_slice())
+            + b(p.flags.as_slice())
+            + b(self.ref_cnt.as_slice())
+            + b(self.last_spike.as_slice())
+            + b(self.in_off.as_slice())
+            + b(self.ahp.slot.as_slice())
+            + self.spikes.capacity() * 4
+    }
+
+    /// Heap memory of the kernel, by part (for reporting bytes per synapse).
+    pub fn memory(&self) -> MemoryUse {
+        MemoryUse {
+            synapses: self.plain.target.len() + self.stp.target.len(),
+            synapse_table_bytes: self.plain.heap_bytes() + self.stp.heap_bytes(),
+            ring_bytes: self.rings.buf.len() * 8,
+            neuron_bytes: self.neuron_bytes(),
+        }
     }
 
     /// Advances by one step of dt. On divergence the step is completed, the time advances, and

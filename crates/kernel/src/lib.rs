@@ -86,7 +86,7 @@ mod step;
 mod validate;
 
 pub use error::{Divergence, Entity, Problem, SpecError};
-pub use kernel::Kernel;
+pub use kernel::{Kernel, MemoryUse};
 pub use spec::{
     Accommodation, Ahp, CaCurrent, ElectricalSynSpec, GradedSynSpec, InputId, InputSpec,
     NetworkSpec, NeuronId, NeuronSpec, Noise, OutputId, OutputSpec, SpikingSynSpec, Stp, StpMode,

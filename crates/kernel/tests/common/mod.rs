@@ -1,0 +1,33 @@
+//! Helpers shared by the kernel tests.
+#![allow(dead_code)]
+
+use spinal_kernel::*;
+
+pub fn net(dt: f64) -> NetworkSpec {
+    NetworkSpec {
+        dt,
+        seed: 1,
+        neurons: Vec::new(),
+        classes: Vec::new(),
+        spiking: Vec::new(),
+        graded: Vec::new(),
+        electrical: Vec::new(),
+        inputs: Vec::new(),
+        outputs: Vec::new(),
+    }
+}
+
+/// A neuron that never spikes, at rest.
+pub fn passive(c: f64, g: f64, e: f64) -> NeuronSpec {
+    let mut n = NeuronSpec::lif(c, g, e, e, 1.0, 0.0);
+    n.spiking = false;
+    n
+}
+
+pub fn rel(a: f64, b: f64) -> f64 {
+    if a == b {
+        0.0
+    } else {
+        (a - b).abs() / a.abs().max(b.abs())
+    }
+}
