@@ -6,7 +6,8 @@
     set / potentials read every step (what a closed-loop controller does).
 (b) throughput: 10 000 LIF × 100 synapses, ~30 Hz, 2 s of network time: neuron-updates per
     second for spinal, Brian2 C++ standalone (build time apart), Brian2 runtime (Cython) and
-    NEST; then 100 000 neurons once each, and 1 000 000 for spinal alone if memory allows.
+    NEST; then 100 000 neurons once each (0.5 s), and 1 000 000 for spinal alone (0.1 s) if
+    memory allows.
 
 Every simulator runs in a process of its own; repetitions are interleaved round-robin so that
 the load of a shared machine falls on all of them alike. Results: benches/peers/results.json
@@ -369,6 +370,27 @@ def markdown(results):
         L.append("")
     if results.get("skipped"):
         L.append("Not run: " + "; ".join(results["skipped"]) + ".\n")
+    L.append(crosscheck_markdown())
+    return "\n".join(L)
+
+
+def crosscheck_markdown():
+    """The table of the last `crosscheck.py` run (crosscheck.json), if there is one."""
+    f = HERE / "crosscheck.json"
+    if not f.exists():
+        return ""
+    x = json.loads(f.read_text())
+    L = ["## Cross-check: spinal vs Brian2, spike times\n",
+         f"Measured {x['date']}; Brian2 {x['brian2']}, dt {x['dt_ms']} ms, tolerance 1 step; "
+         "`benches/peers/crosscheck.py` (README.md: networks and semantics).\n",
+         "| network | neurons | synapses | s | spikes spinal | spikes Brian2 | max Δt (steps) |"
+         " result |",
+         "|---|---|---|---|---|---|---|---|"]
+    for name, r in x["networks"].items():
+        L.append(f"| `{name}` | {r['neurons']} | {r['synapses']} | {r['duration_s']} | "
+                 f"{r['spikes']} | {r['spikes_brian2']} | {r['max_diff_steps']} | "
+                 f"{'PASS' if r['ok'] else 'FAIL'} |")
+    L.append("")
     return "\n".join(L)
 
 

@@ -22,6 +22,7 @@ import json
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -209,7 +210,9 @@ def compare(a, b, tol_steps=1):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--only", help="run only the networks whose name contains this")
-    ap.add_argument("--json", type=Path, help="write the results here as JSON")
+    ap.add_argument("--json", type=Path,
+                    help="where the results go as JSON (default, for a full run: "
+                         "benches/peers/crosscheck.json, and RESULTS.md is regenerated)")
     a = ap.parse_args()
     import brian2
     results = {}
@@ -236,8 +239,16 @@ def main():
               f"{'PASS' if r['ok'] else 'FAIL'}")
         for p in r["problems"][:5]:
             print(f"    {p}")
-    if a.json:
-        a.json.write_text(json.dumps(results, indent=1) + "\n")
+    out = {"date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+           "brian2": brian2.__version__, "dt_ms": DT * 1e3, "networks": results}
+    default = a.json is None and not a.only
+    if a.json is not None or default:
+        path = a.json or HERE / "crosscheck.json"
+        path.write_text(json.dumps(out, indent=1) + "\n")
+    rj = HERE / "results.json"
+    if default and rj.exists():
+        import compare
+        (HERE / "RESULTS.md").write_text(compare.markdown(json.loads(rj.read_text())) + "\n")
     return 0 if all(r["ok"] for r in results.values()) else 1
 
 
