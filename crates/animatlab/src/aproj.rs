@@ -1,0 +1,476 @@
+//! The `.aproj` reader (GUI project, `<Project>` root, ScaledNumbers, Version 2 and 3).
+//!
+//! The network is a diagram: a root Subsystem node whose `Nodes` may hold further
+//! Subsystems (walked with an explicit stack), OffPage connectors that stand for a node
+//! elsewhere (resolved through `LinkedNodeID`), body-part proxies (`LinkedBodyPartID`),
+//! adapter nodes, and `Links` (synapses, adapter wires).
+
+use std::collections::BTreeMap;
+
+use roxmltree::{Document, Node};
+
+use crate::assemble::{dangling, Assembly, StimulusWindow};
+use crate::error::{ErrorKind, ImportError};
+use crate::model::{Adapter, AdapterDir, Connection, Format, Model, SynapseType};
+use crate::read::{self, element, id, Fmt};
+use crate::report::{Disposition, ImportReport, ItemKind};
+use crate::xml;
+
+const IF_NEURON: &str = "IntegrateFireGUI.DataObjects.Behavior.Neurons.";
+const FR_NEURON: &str = "FiringRateGUI.DataObjects.Behavior.Neurons.";
+const NODES: &str = "AnimatGUI.DataObjects.Behavior.Nodes.";
+const FR_SYNAPSE: &str = "FiringRateGUI.DataObjects.Behavior.Synapses.";
+const SYNAPSE_TYPES: &str = "IntegrateFireGUI.DataObjects.Behavior.SynapseTypes.";
+
+/// A diagram node's role.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Role {
+    IfNeuron,
+    FrNeuron,
+    OffPage,
+    BodyProxy,
+    Adapter,
+    Other,
+}
+
+struct Diagram<'a, 'i> {
+    /// Every node by ID: its role and element.
+    nodes: BTreeMap<String, (Role, Node<'a, 'i>)>,
+    /// IF synapse links.
+    synapses: Vec<Node<'a, 'i>>,
+    /// Firing-rate synapse links.
+    fr_synapses: Vec<Node<'a, 'i>>,
+}
+
+/// Reads the neural content of an `.aproj` document.
+pub(crate) fn read(doc: &Document<'_>, fallback_name: &str, report: &mut ImportReport) -> Result<Model, ImportError> {
+    let root = doc.root_element();
+    let version_node = xml::req(root, "Version")?;
+    let version = xml::number(version_node)?;
+    if !(version == 2.0 || version == 3.0) {
+        return Err(ImportError::at(
+            ErrorKind::NotAnimatLab,
+            format!("project Version {version} is not supported (2 and 3 are; Version 1 projects must be converted by AnimatLab 2 first)"),
+            version_node,
+        ));
+    }
+    let name = xml::opt_text(root, "ProjectName")
+        .filter(|n| !n.is_empty())
+        .unwrap_or(fallback_name);
+    let mut asm = Assembly::new(
+        name,
+        Format::Aproj {
+            version: version as u32,
+        },
+        report,
+    );
+    let sim = xml::req(root, "Simulation")?;
+    asm.model.sim_end = xml::child(sim, "SimEndTime").map(xml::scaled_value).transpose()?;
+    let env = xml::req(sim, "Environment")?;
+    asm.parts = crate::body::collect(env, asm.report)?;
+
+    let mut diagram = Diagram {
+        nodes: BTreeMap::new(),
+        synapses: Vec::new(),
+        fr_synapses: Vec::new(),
+    };
+    if let Some(orgs) = xml::child(env, "Organisms") {
+        for org in xml::children(orgs, "Organism") {
+            let Some(ns) = xml::child(org, "NervousSystem") else {
+                continue;
+            };
+            if asm.model.organism.is_empty() {
+                asm.model.organism = xml::opt_text(org, "Name").unwrap_or("").to_string();
+            }
+            let module = read_modules(ns, &mut asm)?;
+            if let Some(top) = xml::child(ns, "Node") {
+                walk(top, module.as_deref(), &mut asm, &mut diagram)?;
+            }
+        }
+    }
+    for l in diagram.synapses.clone() {
+        read_synapse(l, &mut asm, &diagram)?;
+    }
+    for l in diagram.fr_synapses.clone() {
+        for end in ["OriginID", "DestinationID"] {
+            let n = xml::req(l, end)?;
+            resolve(xml::own_text(n), n, &diagram)?;
+        }
+        asm.report.push(
+            Disposition::Lost,
+            ItemKind::FiringRateSynapse,
+            xml::opt_text(l, "Text").unwrap_or(""),
+            element(l),
+            "firing-rate synapse; spinal has no firing-rate model",
+        );
+    }
+    let adapters: Vec<Node<'_, '_>> = diagram
+        .nodes
+        .values()
+        .filter(|(r, _)| *r == Role::Adapter)
+        .map(|(_, n)| *n)
+        .collect();
+    for a in adapters {
+        read_adapter(a, &mut asm, &diagram)?;
+    }
+    if let Some(list) = xml::child(sim, "Stimuli") {
+        for s in xml::children(list, "Stimulus") {
+            read_stimulus(s, &mut asm, &diagram)?;
+        }
+    }
+    asm.finish()
+}
+
+/// Reads `NeuralModules/Node*`; returns the IF module's ID, if there is one.
+fn read_modules(ns: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<Option<String>, ImportError> {
+    let Some(mods) = xml::child(ns, "NeuralModules") else {
+        return Ok(None);
+    };
+    let mut found = None;
+    for m in xml::children(mods, "Node") {
+        let class = xml::opt_text(m, "ClassName").unwrap_or("");
+        match class {
+            "IntegrateFireGUI.DataObjects.Behavior.NeuralModule" => {
+                let module_id = id(m, "ID")?;
+                let module = read::module(Fmt::Aproj, m, module_id.clone())?;
+                read::report_module(&module, asm.report);
+                asm.model.modules.push(module);
+                if let Some(list) = xml::child(m, "SynapseTypes") {
+                    for t in xml::children(list, "Link") {
+                        read_synapse_type(t, asm)?;
+                    }
+                }
+                found = Some(module_id);
+            }
+            "FiringRateGUI.DataObjects.Behavior.NeuralModule"
+            | "AnimatGUI.DataObjects.Behavior.PhysicsModule" => {}
+            other => asm.report.push(
+                Disposition::Lost,
+                ItemKind::Module,
+                other,
+                element(m),
+                "neural module of an unknown kind; only IntegrateFireSim is imported",
+            ),
+        }
+    }
+    Ok(found)
+}
+
+fn read_synapse_type(t: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportError> {
+    let class = xml::text(t, "ClassName")?;
+    let kind = match class.strip_prefix(SYNAPSE_TYPES) {
+        Some("SpikingChemical") => 0,
+        Some("NonSpikingChemical") => 1,
+        Some("Electrical") => 2,
+        _ => {
+            return Err(ImportError::at(
+                ErrorKind::BadValue,
+                format!("unknown synapse type class {class:?}"),
+                xml::child(t, "ClassName").unwrap_or(t),
+            ))
+        }
+    };
+    let st = SynapseType {
+        id: id(t, "ID")?,
+        name: xml::opt_text(t, "Name").unwrap_or("").to_string(),
+        kind: read::synapse_kind(Fmt::Aproj, t, kind)?,
+        element: element(t),
+    };
+    asm.add_type(st, t)
+}
+
+/// Collects the diagram under a Subsystem node (iteratively) and reads its IF neurons.
+fn walk<'a, 'i>(
+    top: Node<'a, 'i>,
+    module: Option<&str>,
+    asm: &mut Assembly<'_>,
+    d: &mut Diagram<'a, 'i>,
+) -> Result<(), ImportError> {
+    let mut stack = vec![top];
+    while let Some(sub) = stack.pop() {
+        if let Some(nodes) = xml::child(sub, "Nodes") {
+            let mut kids = Vec::new();
+            for n in xml::children(nodes, "Node") {
+                let class = xml::opt_text(n, "ClassName").unwrap_or("");
+                let role = if class.starts_with(IF_NEURON) {
+                    Role::IfNeuron
+                } else if class.starts_with(FR_NEURON) {
+                    Role::FrNeuron
+                } else {
+                    match class.strip_prefix(NODES) {
+                        Some("Subsystem") => {
+                            kids.push(n);
+                            Role::Other
+                        }
+                        Some("OffPage") => Role::OffPage,
+                        Some("RigidBody" | "Joint" | "Muscle" | "StretchReceptor") => {
+                            Role::BodyProxy
+                        }
+                        Some(
+                            "PhysicalToNodeAdapter" | "NodeToPhysicalAdapter"
+                            | "NodeToNodeAdapter",
+                        ) => Role::Adapter,
+                        Some("Text") => Role::Other,
+                        _ => {
+                            asm.report.push(
+                                Disposition::Lost,
+                                ItemKind::Node,
+                                xml::opt_text(n, "Text").unwrap_or(""),
+                                element(n),
+                                format!("diagram node of class {class:?}; not imported"),
+                            );
+                            Role::Other
+                        }
+                    }
+                };
+                let node_id = id(n, "ID")?;
+                match role {
+                    Role::IfNeuron => {
+                        let Some(module) = module else {
+                            return Err(ImportError::at(
+                                ErrorKind::Missing,
+                                "an integrate-and-fire neuron, but the organism has no IntegrateFireSim module",
+                                n,
+                            ));
+                        };
+                        let neuron = read::neuron(Fmt::Aproj, n, module, asm.report)?;
+                        asm.add_neuron(neuron, n)?;
+                    }
+                    Role::FrNeuron => {
+                        let name = xml::opt_text(n, "Text").unwrap_or("").to_string();
+                        asm.fr_neurons.insert(node_id.clone(), name.clone());
+                        asm.report.push(
+                            Disposition::Lost,
+                            ItemKind::FiringRateNeuron,
+                            name,
+                            element(n),
+                            format!(
+                                "firing-rate neuron ({}); spinal has no firing-rate model",
+                                class.rsplit('.').next().unwrap_or(class)
+                            ),
+                        );
+                    }
+                    _ => {}
+                }
+                if d.nodes.insert(node_id.clone(), (role, n)).is_some() {
+                    return Err(ImportError::at(
+                        ErrorKind::BadValue,
+                        format!("ID {node_id} is used twice"),
+                        n,
+                    ));
+                }
+            }
+            stack.extend(kids.into_iter().rev());
+        }
+        if let Some(links) = xml::child(sub, "Links") {
+            for l in xml::children(links, "Link") {
+                let class = xml::opt_text(l, "ClassName").unwrap_or("");
+                if class == "IntegrateFireGUI.DataObjects.Behavior.Synapse" {
+                    d.synapses.push(l);
+                } else if class.starts_with(FR_SYNAPSE) {
+                    d.fr_synapses.push(l);
+                } else if class != "AnimatGUI.DataObjects.Behavior.Links.Adapter" {
+                    asm.report.push(
+                        Disposition::Lost,
+                        ItemKind::Connection,
+                        xml::opt_text(l, "Text").unwrap_or(""),
+                        element(l),
+                        format!("diagram link of class {class:?}; not imported"),
+                    );
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Follows OffPage connectors from `start` to the node they stand for.
+fn resolve<'a, 'i>(
+    start: &str,
+    at: Node<'_, '_>,
+    d: &Diagram<'a, 'i>,
+) -> Result<(String, Role, Node<'a, 'i>), ImportError> {
+    let mut cur = start.to_string();
+    let mut at = at;
+    for _ in 0..64 {
+        let Some(&(role, node)) = d.nodes.get(&cur) else {
+            return Err(dangling("diagram node", &cur, at));
+        };
+        if role != Role::OffPage {
+            return Ok((cur, role, node));
+        }
+        let link = xml::req(node, "LinkedNodeID")?;
+        let next = xml::own_text(link);
+        if next.is_empty() {
+            return Err(ImportError::at(
+                ErrorKind::DanglingId,
+                "off-page connector is not linked to any node",
+                link,
+            ));
+        }
+        cur = next.to_string();
+        at = link;
+    }
+    Err(ImportError::at(
+        ErrorKind::DanglingId,
+        "off-page connectors form a loop",
+        at,
+    ))
+}
+
+fn read_synapse(l: Node<'_, '_>, asm: &mut Assembly<'_>, d: &Diagram<'_, '_>) -> Result<(), ImportError> {
+    let o = xml::req(l, "OriginID")?;
+    let t = xml::req(l, "DestinationID")?;
+    let ty = xml::req(l, "SynapticTypeID")?;
+    let (source, src_role, src_node) = resolve(xml::own_text(o), o, d)?;
+    let (target, tgt_role, tgt_node) = resolve(xml::own_text(t), t, d)?;
+    for (role, node, at) in [(src_role, src_node, o), (tgt_role, tgt_node, t)] {
+        if !matches!(role, Role::IfNeuron | Role::FrNeuron) {
+            return Err(ImportError::at(
+                ErrorKind::BadValue,
+                format!(
+                    "a synapse ends at `{}`, which is not a neuron",
+                    xml::opt_text(node, "Text").unwrap_or("?")
+                ),
+                at,
+            ));
+        }
+    }
+    let c = Connection {
+        id: id(l, "ID")?,
+        source,
+        target,
+        type_id: id(l, "SynapticTypeID")?,
+        delay: xml::scaled(l, "ConductionDelay")?,
+        g: xml::scaled(l, "SynapticConductance")?,
+        element: element(l),
+    };
+    asm.add_connection(c, None, o, t, ty)
+}
+
+fn read_adapter(a: Node<'_, '_>, asm: &mut Assembly<'_>, d: &Diagram<'_, '_>) -> Result<(), ImportError> {
+    let class = xml::opt_text(a, "ClassName").unwrap_or("");
+    let kind = class.rsplit('.').next().unwrap_or(class);
+    let name = xml::opt_text(a, "Text").unwrap_or("").to_string();
+    let o = xml::req(a, "OriginID")?;
+    let t = xml::req(a, "DestinationID")?;
+    if xml::own_text(o).is_empty() || xml::own_text(t).is_empty() {
+        asm.report.push(
+            Disposition::Ignored,
+            ItemKind::Adapter,
+            name,
+            element(a),
+            "adapter not connected at both ends",
+        );
+        return Ok(());
+    }
+    let (origin, o_role, o_node) = resolve(xml::own_text(o), o, d)?;
+    let (dest, t_role, t_node) = resolve(xml::own_text(t), t, d)?;
+    let data_type = xml::text(a, "DataTypeID")?.to_string();
+    let target_data_type = xml::opt_text(a, "TargetDataTypeID")
+        .filter(|s| !s.is_empty())
+        .map(str::to_string);
+    let lost = |asm: &mut Assembly<'_>, why: String| {
+        asm.report
+            .push(Disposition::Lost, ItemKind::Adapter, name.clone(), element(a), why);
+    };
+    let dir = match kind {
+        "PhysicalToNodeAdapter" => {
+            let part = body_part(o_role, o_node, o, asm)?;
+            match t_role {
+                Role::IfNeuron => AdapterDir::Sensor {
+                    part,
+                    data_type,
+                    neuron: dest,
+                },
+                Role::FrNeuron => {
+                    lost(asm, format!("{data_type} sensor into a firing-rate neuron; not imported"));
+                    return Ok(());
+                }
+                _ => return Err(not_a(t_node, t, "neuron")),
+            }
+        }
+        "NodeToPhysicalAdapter" => {
+            let part = body_part(t_role, t_node, t, asm)?;
+            match o_role {
+                Role::IfNeuron => AdapterDir::Motor {
+                    neuron: origin,
+                    data_type,
+                    part,
+                    target_data_type,
+                },
+                Role::FrNeuron => {
+                    lost(asm, format!("{data_type} output of a firing-rate neuron; not imported"));
+                    return Ok(());
+                }
+                _ => return Err(not_a(o_node, o, "neuron")),
+            }
+        }
+        _ => {
+            lost(asm, "neuron-to-neuron adapter; not imported".to_string());
+            return Ok(());
+        }
+    };
+    let gain = read::gain(Fmt::Aproj, xml::req(a, "Gain")?)?;
+    asm.add_adapter(Adapter {
+        id: id(a, "ID")?,
+        name,
+        enabled: xml::flag_or(a, "Enabled", true)?,
+        dir,
+        gain,
+        element: element(a),
+    });
+    Ok(())
+}
+
+/// The body part a proxy node stands for.
+fn body_part(role: Role, node: Node<'_, '_>, at: Node<'_, '_>, asm: &Assembly<'_>) -> Result<String, ImportError> {
+    if role != Role::BodyProxy {
+        return Err(not_a(node, at, "body part"));
+    }
+    let link = xml::req(node, "LinkedBodyPartID")?;
+    let part = xml::own_text(link).to_string();
+    asm.require_part(&part, link)?;
+    Ok(part)
+}
+
+fn not_a(node: Node<'_, '_>, at: Node<'_, '_>, what: &str) -> ImportError {
+    ImportError::at(
+        ErrorKind::BadValue,
+        format!(
+            "`{}` is not a {what}",
+            xml::opt_text(node, "Text").unwrap_or("?")
+        ),
+        at,
+    )
+}
+
+fn read_stimulus(s: Node<'_, '_>, asm: &mut Assembly<'_>, d: &Diagram<'_, '_>) -> Result<(), ImportError> {
+    let name = xml::opt_text(s, "Name").unwrap_or("").to_string();
+    let class = xml::opt_text(s, "ClassName").unwrap_or("");
+    let kind = class.rsplit('.').next().unwrap_or(class);
+    let enabled = xml::flag_or(s, "Enabled", true)?;
+    let constant = xml::opt_text(s, "ValueType").is_none_or(|v| v == "Constant");
+    if kind != "TonicCurrent" || !constant {
+        let what = if constant {
+            kind.to_string()
+        } else {
+            format!("{kind} (equation-valued)")
+        };
+        asm.stimulus_not_imported(s, name, enabled, &what);
+        return Ok(());
+    }
+    let target_node = xml::req(s, "NodeID")?;
+    let raw = xml::own_text(target_node);
+    let target = match d.nodes.get(raw) {
+        Some((Role::OffPage, _)) => resolve(raw, target_node, d)?.0,
+        _ => raw.to_string(),
+    };
+    let window = StimulusWindow {
+        always: xml::flag_or(s, "AlwaysActive", false)?,
+        start: xml::scaled(s, "StartTime")?,
+        end: xml::scaled(s, "EndTime")?,
+    };
+    let current = xml::scaled(s, "CurrentOn")?;
+    asm.add_tonic_stimulus(s, target_node, id(s, "ID")?, name, enabled, target, window, current)
+}

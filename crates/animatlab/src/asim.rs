@@ -1,0 +1,254 @@
+//! The `.asim` reader (engine format, `<Simulation>` root, engine units).
+
+use roxmltree::{Document, Node};
+
+use crate::error::{ErrorKind, ImportError};
+use crate::model::{Adapter, AdapterDir, Connection, Format, Model, SynapseType};
+use crate::read::{self, element, id, Fmt, MS, US};
+use crate::report::{Disposition, ImportReport, ItemKind};
+use crate::xml;
+use crate::assemble::{Assembly, StimulusWindow};
+
+/// Reads the neural content of an `.asim` document.
+pub(crate) fn read(doc: &Document<'_>, name: &str, report: &mut ImportReport) -> Result<Model, ImportError> {
+    let root = doc.root_element();
+    let env = xml::req(root, "Environment")?;
+    let mut asm = Assembly::new(name, Format::Asim, report);
+    asm.model.sim_end = xml::child(root, "SimEndTime").map(xml::number).transpose()?;
+    asm.parts = crate::body::collect(env, asm.report)?;
+
+    let mut connexions: Vec<Node<'_, '_>> = Vec::new();
+    let mut adapters: Vec<Node<'_, '_>> = Vec::new();
+    if let Some(orgs) = xml::child(env, "Organisms") {
+        for org in xml::children(orgs, "Organism") {
+            let Some(mods) = xml::descend(org, "NervousSystem/NeuralModules") else {
+                continue;
+            };
+            if asm.model.organism.is_empty() {
+                asm.model.organism = xml::opt_text(org, "Name").unwrap_or("").to_string();
+            }
+            for m in xml::children(mods, "NeuralModule") {
+                match xml::text(m, "ModuleName")? {
+                    "IntegrateFireSim" => read_if_module(m, &mut asm, &mut connexions)?,
+                    "FiringRateSim" => read_fr_module(m, &mut asm),
+                    "PhysicsModule" => {
+                        if let Some(list) = xml::child(m, "Adapters") {
+                            adapters.extend(xml::children(list, "Adapter"));
+                        }
+                    }
+                    other => asm.report.push(
+                        Disposition::Lost,
+                        ItemKind::Module,
+                        other,
+                        element(m),
+                        "neural module of an unknown kind; only IntegrateFireSim is imported",
+                    ),
+                }
+            }
+        }
+    }
+    for cx in connexions {
+        read_connexion(cx, &mut asm)?;
+    }
+    for a in adapters {
+        read_adapter(a, &mut asm)?;
+    }
+    if let Some(list) = xml::child(root, "ExternalStimuli") {
+        for s in xml::children(list, "Stimulus") {
+            read_stimulus(s, &mut asm)?;
+        }
+    }
+    asm.finish()
+}
+
+fn read_if_module<'a, 'i>(
+    m: Node<'a, 'i>,
+    asm: &mut Assembly<'_>,
+    connexions: &mut Vec<Node<'a, 'i>>,
+) -> Result<(), ImportError> {
+    let module_id = id(m, "ID")?;
+    let module = read::module(Fmt::Asim, m, module_id.clone())?;
+    read::report_module(&module, asm.report);
+    asm.model.modules.push(module);
+    if let Some(syn) = xml::child(m, "Synapses") {
+        for (list, kind) in [
+            ("SpikingSynapses", 0u32),
+            ("NonSpikingSynapses", 1),
+            ("ElectricalSynapses", 2),
+        ] {
+            let Some(l) = xml::child(syn, list) else {
+                continue;
+            };
+            for t in xml::children(l, "SynapseType") {
+                let st = SynapseType {
+                    id: id(t, "ID")?,
+                    name: xml::opt_text(t, "Name").unwrap_or("").to_string(),
+                    kind: read::synapse_kind(Fmt::Asim, t, kind)?,
+                    element: element(t),
+                };
+                asm.add_type(st, t)?;
+            }
+        }
+    }
+    if let Some(list) = xml::child(m, "Neurons") {
+        for n in xml::children(list, "Neuron") {
+            let neuron = read::neuron(Fmt::Asim, n, &module_id, asm.report)?;
+            asm.add_neuron(neuron, n)?;
+        }
+    }
+    if let Some(list) = xml::child(m, "Connexions") {
+        connexions.extend(xml::children(list, "Connexion"));
+    }
+    if let Some(list) = xml::child(m, "ExternalSynapses") {
+        for s in list.children().filter(Node::is_element) {
+            asm.report.push(
+                Disposition::Lost,
+                ItemKind::Connection,
+                "",
+                element(s),
+                "external synapse (from another module); not imported",
+            );
+        }
+    }
+    Ok(())
+}
+
+fn read_fr_module(m: Node<'_, '_>, asm: &mut Assembly<'_>) {
+    let Some(list) = xml::child(m, "Neurons") else {
+        return;
+    };
+    for n in xml::children(list, "Neuron") {
+        let name = xml::opt_text(n, "Name").unwrap_or("").to_string();
+        if let Some(nid) = xml::opt_text(n, "ID") {
+            asm.fr_neurons.insert(nid.to_string(), name.clone());
+        }
+        asm.report.push(
+            Disposition::Lost,
+            ItemKind::FiringRateNeuron,
+            name.clone(),
+            element(n),
+            format!(
+                "firing-rate neuron ({}); spinal has no firing-rate model",
+                xml::opt_text(n, "Type").unwrap_or("?")
+            ),
+        );
+        if let Some(syns) = xml::child(n, "Synapses") {
+            for s in xml::children(syns, "Synapse") {
+                asm.report.push(
+                    Disposition::Lost,
+                    ItemKind::FiringRateSynapse,
+                    "",
+                    element(s),
+                    format!("firing-rate synapse onto `{name}`; spinal has no firing-rate model"),
+                );
+            }
+        }
+    }
+}
+
+fn read_connexion(cx: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportError> {
+    let type_number = xml::num(cx, "Type")?;
+    let declared = match type_number {
+        t if t == 0.0 => 0,
+        t if t == 1.0 => 1,
+        t if t == 2.0 => 2,
+        t => {
+            return Err(ImportError::at(
+                ErrorKind::BadValue,
+                format!("<Type> of a Connexion must be 0, 1 or 2, found {t}"),
+                xml::child(cx, "Type").unwrap_or(cx),
+            ))
+        }
+    };
+    let c = Connection {
+        id: id(cx, "ID")?,
+        source: id(cx, "SourceID")?,
+        target: id(cx, "TargetID")?,
+        type_id: id(cx, "SynapseTypeID")?,
+        delay: xml::num(cx, "Delay")? * MS,
+        g: xml::num(cx, "G")? * US,
+        element: element(cx),
+    };
+    let at = |name: &str| xml::child(cx, name).unwrap_or(cx);
+    asm.add_connection(c, Some(declared), at("SourceID"), at("TargetID"), at("SynapseTypeID"))
+}
+
+fn read_adapter(a: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportError> {
+    let adapter_id = id(a, "ID")?;
+    let name = xml::opt_text(a, "Name").unwrap_or("").to_string();
+    let enabled = xml::flag_or(a, "Enabled", true)?;
+    let src_module = xml::text(a, "SourceModule")?;
+    let tgt_module = xml::text(a, "TargetModule")?;
+    let src = id(a, "SourceID")?;
+    let tgt = id(a, "TargetID")?;
+    let src_type = xml::text(a, "SourceDataType")?.to_string();
+    let tgt_type = xml::opt_text(a, "TargetDataType").map(str::to_string);
+    let src_node = xml::child(a, "SourceID").unwrap_or(a);
+    let tgt_node = xml::child(a, "TargetID").unwrap_or(a);
+    let dir = match (src_module, tgt_module) {
+        ("AnimatLab", "IntegrateFireSim") => {
+            asm.require_part(&src, src_node)?;
+            asm.require_neuron(&tgt, tgt_node)?;
+            AdapterDir::Sensor {
+                part: src,
+                data_type: src_type,
+                neuron: tgt,
+            }
+        }
+        ("IntegrateFireSim", "AnimatLab") => {
+            asm.require_neuron(&src, src_node)?;
+            asm.require_part(&tgt, tgt_node)?;
+            AdapterDir::Motor {
+                neuron: src,
+                data_type: src_type,
+                part: tgt,
+                target_data_type: tgt_type,
+            }
+        }
+        (s, t) => {
+            asm.report.push(
+                Disposition::Lost,
+                ItemKind::Adapter,
+                name,
+                element(a),
+                format!("adapter from {s} to {t}; only adapters between the body and IntegrateFireSim neurons are imported"),
+            );
+            return Ok(());
+        }
+    };
+    let gain = read::gain(Fmt::Asim, xml::req(a, "Gain")?)?;
+    asm.add_adapter(Adapter {
+        id: adapter_id,
+        name,
+        enabled,
+        dir,
+        gain,
+        element: element(a),
+    });
+    Ok(())
+}
+
+fn read_stimulus(s: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportError> {
+    let name = xml::opt_text(s, "Name").unwrap_or("").to_string();
+    let ty = xml::opt_text(s, "Type").unwrap_or("");
+    let current_type = xml::opt_text(s, "CurrentType").unwrap_or("");
+    let enabled = xml::flag_or(s, "Enabled", true)?;
+    if ty != "Current" || current_type != "Tonic" {
+        let what = if ty == "Current" {
+            format!("{current_type} current")
+        } else {
+            ty.to_string()
+        };
+        asm.stimulus_not_imported(s, name, enabled, &what);
+        return Ok(());
+    }
+    let target = id(s, "TargetNodeID")?;
+    let window = StimulusWindow {
+        always: xml::flag_or(s, "AlwaysActive", false)?,
+        start: xml::num(s, "StartTime")?,
+        end: xml::num(s, "EndTime")?,
+    };
+    let current = xml::num(s, "CurrentOn")?;
+    let target_node = xml::child(s, "TargetNodeID").unwrap_or(s);
+    asm.add_tonic_stimulus(s, target_node, id(s, "ID")?, name, enabled, target, window, current)
+}

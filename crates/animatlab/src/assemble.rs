@@ -1,0 +1,430 @@
+//! Builds a [`Model`] from what a reader finds, checking every ID as it is added (a dangling
+//! ID is an error at the element that holds it) and reporting what is left out.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use roxmltree::Node;
+
+use crate::error::{ErrorKind, ImportError};
+use crate::model::{
+    Adapter, AdapterDir, BodyPart, Connection, Format, Model, Neuron, SynapseKind, SynapseType,
+    TonicStimulus,
+};
+use crate::read::element;
+use crate::report::{Disposition, ImportReport, ItemKind};
+
+/// When a current stimulus is on.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct StimulusWindow {
+    /// `AlwaysActive`.
+    pub(crate) always: bool,
+    /// Start (s).
+    pub(crate) start: f64,
+    /// End (s).
+    pub(crate) end: f64,
+}
+
+/// A model under construction.
+pub(crate) struct Assembly<'r> {
+    pub(crate) model: Model,
+    pub(crate) report: &'r mut ImportReport,
+    /// Body parts by ID.
+    pub(crate) parts: BTreeMap<String, BodyPart>,
+    /// Firing-rate neurons by ID (name), so references to them are reported, not errors.
+    pub(crate) fr_neurons: BTreeMap<String, String>,
+    neurons: BTreeSet<String>,
+    types: BTreeMap<String, u32>,
+}
+
+impl<'r> Assembly<'r> {
+    pub(crate) fn new(name: &str, format: Format, report: &'r mut ImportReport) -> Self {
+        Self {
+            model: Model {
+                name: name.to_string(),
+                format,
+                organism: String::new(),
+                sim_end: None,
+                modules: Vec::new(),
+                neurons: Vec::new(),
+                synapse_types: Vec::new(),
+                connections: Vec::new(),
+                adapters: Vec::new(),
+                body_parts: Vec::new(),
+                stimuli: Vec::new(),
+            },
+            report,
+            parts: BTreeMap::new(),
+            fr_neurons: BTreeMap::new(),
+            neurons: BTreeSet::new(),
+            types: BTreeMap::new(),
+        }
+    }
+
+    pub(crate) fn add_type(&mut self, t: SynapseType, node: Node<'_, '_>) -> Result<(), ImportError> {
+        if self.types.insert(t.id.clone(), t.kind.type_number()).is_some() {
+            return Err(duplicate(&t.id, node));
+        }
+        self.model.synapse_types.push(t);
+        Ok(())
+    }
+
+    pub(crate) fn add_neuron(&mut self, n: Neuron, node: Node<'_, '_>) -> Result<(), ImportError> {
+        if !self.neurons.insert(n.id.clone()) {
+            return Err(duplicate(&n.id, node));
+        }
+        self.model.neurons.push(n);
+        Ok(())
+    }
+
+    /// Adds a connection whose ends and type must exist. `declared` is the `.asim`
+    /// Connexion `Type`, which must agree with the type's kind. A connection touching a
+    /// firing-rate neuron is reported instead.
+    pub(crate) fn add_connection(
+        &mut self,
+        c: Connection,
+        declared: Option<u32>,
+        src_node: Node<'_, '_>,
+        tgt_node: Node<'_, '_>,
+        type_node: Node<'_, '_>,
+    ) -> Result<(), ImportError> {
+        for (end, node) in [(&c.source, src_node), (&c.target, tgt_node)] {
+            if self.neurons.contains(end) {
+                continue;
+            }
+            if let Some(name) = self.fr_neurons.get(end) {
+                self.report.push(
+                    Disposition::Lost,
+                    ItemKind::Connection,
+                    "",
+                    c.element.clone(),
+                    format!("synapse touching firing-rate neuron `{name}`; not imported"),
+                );
+                return Ok(());
+            }
+            return Err(dangling("neuron", end, node));
+        }
+        let Some(&kind) = self.types.get(&c.type_id) else {
+            return Err(dangling("synapse type", &c.type_id, type_node));
+        };
+        if let Some(d) = declared {
+            if d != kind {
+                return Err(ImportError::at(
+                    ErrorKind::BadValue,
+                    format!(
+                        "the connexion's Type is {d} but synapse type {} is of kind {kind}",
+                        c.type_id
+                    ),
+                    type_node,
+                ));
+            }
+        }
+        self.model.connections.push(c);
+        Ok(())
+    }
+
+    /// Fails unless `id` is an IF neuron.
+    pub(crate) fn require_neuron(&self, id: &str, node: Node<'_, '_>) -> Result<(), ImportError> {
+        if self.neurons.contains(id) {
+            Ok(())
+        } else {
+            Err(dangling("neuron", id, node))
+        }
+    }
+
+    /// Fails unless `id` is a body part.
+    pub(crate) fn require_part(&self, id: &str, node: Node<'_, '_>) -> Result<(), ImportError> {
+        if self.parts.contains_key(id) {
+            Ok(())
+        } else {
+            Err(dangling("body part", id, node))
+        }
+    }
+
+    pub(crate) fn add_adapter(&mut self, a: Adapter) {
+        self.model.adapters.push(a);
+    }
+
+    /// Reports a stimulus that is not a constant current into an IF neuron.
+    pub(crate) fn stimulus_not_imported(
+        &mut self,
+        node: Node<'_, '_>,
+        name: String,
+        enabled: bool,
+        what: &str,
+    ) {
+        if enabled {
+            self.report.push(
+                Disposition::Lost,
+                ItemKind::Stimulus,
+                name,
+                element(node),
+                format!("{what} stimulus; only constant currents into integrate-and-fire neurons are imported"),
+            );
+        } else {
+            self.report.push(
+                Disposition::Ignored,
+                ItemKind::Stimulus,
+                name,
+                element(node),
+                format!("{what} stimulus, disabled"),
+            );
+        }
+    }
+
+    /// Adds a tonic current stimulus if it is on for the whole simulation; reports it
+    /// otherwise.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn add_tonic_stimulus(
+        &mut self,
+        node: Node<'_, '_>,
+        target_node: Node<'_, '_>,
+        id: String,
+        name: String,
+        enabled: bool,
+        target: String,
+        window: StimulusWindow,
+        current: f64,
+    ) -> Result<(), ImportError> {
+        if !self.neurons.contains(&target) {
+            if let Some(n) = self.fr_neurons.get(&target) {
+                let why = format!("current into firing-rate neuron `{n}`; not imported");
+                let d = if enabled { Disposition::Lost } else { Disposition::Ignored };
+                self.report.push(d, ItemKind::Stimulus, name, element(node), why);
+                return Ok(());
+            }
+            return Err(dangling("neuron", &target, target_node));
+        }
+        if !enabled {
+            self.report.push(
+                Disposition::Ignored,
+                ItemKind::Stimulus,
+                name,
+                element(node),
+                "tonic current stimulus, disabled",
+            );
+            return Ok(());
+        }
+        let whole = window.always
+            || (window.start <= 0.0 && self.model.sim_end.is_some_and(|e| window.end >= e));
+        if !whole {
+            self.report.push(
+                Disposition::Lost,
+                ItemKind::Stimulus,
+                name,
+                element(node),
+                format!(
+                    "{} nA current active only from {} s to {} s; spinal has no time-varying stimuli",
+                    fmt_num(current * 1e9),
+                    fmt_num(window.start),
+                    fmt_num(window.end)
+                ),
+            );
+            return Ok(());
+        }
+        self.model.stimuli.push(TonicStimulus {
+            id,
+            name,
+            neuron: target,
+            current,
+            element: element(node),
+        });
+        Ok(())
+    }
+
+    /// Drops what has no effect or cannot be represented (reporting each), keeps the body
+    /// parts in use, and sorts the model.
+    pub(crate) fn finish(mut self) -> Result<Model, ImportError> {
+        let m = &mut self.model;
+        let report = &mut *self.report;
+
+        // Disabled neurons: AnimatLab skips their synapses and inputs.
+        let disabled: BTreeSet<String> = m
+            .neurons
+            .iter()
+            .filter(|n| !n.enabled)
+            .map(|n| n.id.clone())
+            .collect();
+        for n in m.neurons.iter().filter(|n| !n.enabled) {
+            report.push(
+                Disposition::Ignored,
+                ItemKind::Neuron,
+                n.name.clone(),
+                n.element.clone(),
+                "disabled neuron; AnimatLab skips it and its synapses",
+            );
+        }
+        m.neurons.retain(|n| n.enabled);
+        m.connections.retain(|c| {
+            let off = disabled.contains(&c.source) || disabled.contains(&c.target);
+            if off {
+                report.push(
+                    Disposition::Ignored,
+                    ItemKind::Connection,
+                    "",
+                    c.element.clone(),
+                    "synapse of a disabled neuron",
+                );
+            }
+            !off
+        });
+        m.stimuli.retain(|s| {
+            let off = disabled.contains(&s.neuron);
+            if off {
+                report.push(
+                    Disposition::Ignored,
+                    ItemKind::Stimulus,
+                    s.name.clone(),
+                    s.element.clone(),
+                    "stimulus into a disabled neuron",
+                );
+            }
+            !off
+        });
+        m.adapters.retain(|a| {
+            let neuron = match &a.dir {
+                AdapterDir::Sensor { neuron, .. } | AdapterDir::Motor { neuron, .. } => neuron,
+            };
+            if !a.enabled {
+                report.push(
+                    Disposition::Ignored,
+                    ItemKind::Adapter,
+                    a.name.clone(),
+                    a.element.clone(),
+                    "disabled adapter",
+                );
+                return false;
+            }
+            if disabled.contains(neuron) {
+                report.push(
+                    Disposition::Lost,
+                    ItemKind::Adapter,
+                    a.name.clone(),
+                    a.element.clone(),
+                    "adapter of a disabled neuron; not imported",
+                );
+                return false;
+            }
+            true
+        });
+
+        // Synapse types: what the connections use, and what spinal lacks.
+        let types: BTreeMap<String, SynapseType> = m
+            .synapse_types
+            .iter()
+            .map(|t| (t.id.clone(), t.clone()))
+            .collect();
+        let mut used: BTreeMap<String, usize> = BTreeMap::new();
+        m.connections.retain(|c| {
+            let Some(t) = types.get(&c.type_id) else {
+                return true;
+            };
+            match &t.kind {
+                SynapseKind::Spiking(s) if s.syn_amp == 0.0 => {
+                    report.push(
+                        Disposition::Ignored,
+                        ItemKind::Connection,
+                        "",
+                        c.element.clone(),
+                        format!("synapse of type `{}`, whose SynAmp is 0 (AnimatLab disables such a type)", t.name),
+                    );
+                    return false;
+                }
+                SynapseKind::Electrical(_) if c.delay > 0.0 => {
+                    report.push(
+                        Disposition::Lost,
+                        ItemKind::Connection,
+                        "",
+                        c.element.clone(),
+                        "electrical synapse with a delay (one-way, delayed coupling); spinal has no such synapse",
+                    );
+                    return false;
+                }
+                SynapseKind::Graded(_) if c.delay > 0.0 => {
+                    report.push(
+                        Disposition::Ignored,
+                        ItemKind::Connection,
+                        "",
+                        c.element.clone(),
+                        "delay on a non-spiking synapse (AnimatLab ignores it too)",
+                    );
+                }
+                _ => {}
+            }
+            *used.entry(c.type_id.clone()).or_default() += 1;
+            true
+        });
+        for t in &m.synapse_types {
+            if !used.contains_key(&t.id) {
+                report.push(
+                    Disposition::Ignored,
+                    ItemKind::SynapseType,
+                    t.name.clone(),
+                    t.element.clone(),
+                    "synapse type not used by any synapse",
+                );
+                continue;
+            }
+            if let SynapseKind::Spiking(s) = &t.kind {
+                if s.hebbian {
+                    report.push(
+                        Disposition::Lost,
+                        ItemKind::SynapseType,
+                        t.name.clone(),
+                        t.element.clone(),
+                        "Hebbian learning; its synapses are imported with their base conductance and no learning",
+                    );
+                }
+                if s.volt_dep {
+                    report.push(
+                        Disposition::Lost,
+                        ItemKind::SynapseType,
+                        t.name.clone(),
+                        t.element.clone(),
+                        "voltage-dependent (NMDA-like) conductance; its synapses are imported without the voltage dependence",
+                    );
+                }
+            }
+        }
+        m.synapse_types.retain(|t| used.contains_key(&t.id));
+
+        // Body parts in use.
+        let mut parts: BTreeSet<&str> = BTreeSet::new();
+        for a in &m.adapters {
+            match &a.dir {
+                AdapterDir::Sensor { part, .. } | AdapterDir::Motor { part, .. } => {
+                    parts.insert(part);
+                }
+            }
+        }
+        m.body_parts = parts
+            .into_iter()
+            .filter_map(|p| self.parts.get(p).cloned())
+            .collect();
+        m.sort();
+        Ok(self.model)
+    }
+}
+
+/// An error for an ID that refers to nothing.
+pub(crate) fn dangling(what: &str, id: &str, node: Node<'_, '_>) -> ImportError {
+    ImportError::at(
+        ErrorKind::DanglingId,
+        format!("{what} {id} does not exist"),
+        node,
+    )
+}
+
+fn duplicate(id: &str, node: Node<'_, '_>) -> ImportError {
+    ImportError::at(ErrorKind::BadValue, format!("ID {id} is used twice"), node)
+}
+
+/// A number without float noise, for messages.
+pub(crate) fn fmt_num(v: f64) -> String {
+    let r = format!("{:.9}", v);
+    let r = r.trim_end_matches('0').trim_end_matches('.');
+    if r == "-0" {
+        "0".to_string()
+    } else {
+        r.to_string()
+    }
+}

@@ -1,0 +1,279 @@
+//! A thin, bounded layer over `roxmltree`: parsing with limits, element paths, positions,
+//! and typed reads of child values that fail with an error naming the element.
+//!
+//! Limits: the text is refused above [`crate::ImportOptions::max_bytes`] before parsing,
+//! DTDs (and so entity expansion) are refused by the parser, and the element nesting depth
+//! is checked iteratively after parsing, so no later walk can overflow the stack.
+
+use roxmltree::{Document, Node, ParsingOptions};
+
+use crate::error::{ErrorKind, ImportError};
+
+/// Parses `text` as XML within the given limits.
+pub(crate) fn parse(text: &str, max_bytes: usize, max_depth: usize) -> Result<Document<'_>, ImportError> {
+    if text.len() > max_bytes {
+        return Err(ImportError::new(
+            ErrorKind::TooLarge,
+            format!(
+                "the file is {} bytes; the import limit is {} bytes",
+                text.len(),
+                max_bytes
+            ),
+        ));
+    }
+    let options = ParsingOptions {
+        allow_dtd: false,
+        ..ParsingOptions::default()
+    };
+    let doc = Document::parse_with_options(text, options).map_err(|e| {
+        let pos = e.pos();
+        let (kind, message) = match e {
+            roxmltree::Error::DtdDetected => (
+                ErrorKind::Limit,
+                "a DTD is not allowed in an AnimatLab file (entity expansion is refused)"
+                    .to_string(),
+            ),
+            roxmltree::Error::EntityReferenceLoop(_) => (
+                ErrorKind::Limit,
+                "entity references nest too deeply".to_string(),
+            ),
+            other => (ErrorKind::Malformed, format!("malformed XML: {other}")),
+        };
+        let mut err = ImportError::new(kind, message);
+        err.line = pos.row;
+        err.column = pos.col;
+        err
+    })?;
+    check_depth(&doc, max_depth)?;
+    Ok(doc)
+}
+
+/// Fails when elements nest deeper than `max_depth`. Nodes come in document order, so a
+/// parent's depth is known before its children's; no recursion is involved.
+fn check_depth(doc: &Document<'_>, max_depth: usize) -> Result<(), ImportError> {
+    let mut depth: Vec<u32> = Vec::new();
+    for n in doc.root().descendants() {
+        let i = n.id().get_usize();
+        if depth.len() <= i {
+            depth.resize(i + 1, 0);
+        }
+        let parent = n.parent().map_or(0, |p| depth[p.id().get_usize()]);
+        let d = parent + u32::from(n.is_element());
+        depth[i] = d;
+        if d as usize > max_depth {
+            return Err(ImportError::at(
+                ErrorKind::Limit,
+                format!("elements nest deeper than {max_depth} levels"),
+                n,
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// 1-based line and column of the start of a node.
+pub(crate) fn pos(node: Node<'_, '_>) -> (u32, u32) {
+    let p = node.document().text_pos_at(node.range().start);
+    (p.row, p.col)
+}
+
+/// The element path of a node, e.g. `Simulation/Environment/Organisms/Organism[2]/Name`.
+/// A `[k]` (1-based) is added where the parent has more than one child of that name.
+pub(crate) fn path(node: Node<'_, '_>) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let mut cur = Some(node);
+    while let Some(n) = cur {
+        if n.is_element() {
+            let name = n.tag_name().name();
+            let (index, count) = match n.parent() {
+                Some(p) => {
+                    let mut index = 0;
+                    let mut count = 0;
+                    for s in p.children().filter(|s| s.is_element() && s.tag_name().name() == name) {
+                        count += 1;
+                        if s == n {
+                            index = count;
+                        }
+                    }
+                    (index, count)
+                }
+                None => (1, 1),
+            };
+            if count > 1 {
+                parts.push(format!("{name}[{index}]"));
+            } else {
+                parts.push(name.to_string());
+            }
+        }
+        cur = n.parent();
+    }
+    parts.reverse();
+    parts.join("/")
+}
+
+/// The first child element called `name`.
+pub(crate) fn child<'a, 'i>(node: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
+    node.children()
+        .find(|c| c.is_element() && c.tag_name().name() == name)
+}
+
+/// All child elements called `name`, in document order.
+pub(crate) fn children<'a, 'i: 'a>(
+    node: Node<'a, 'i>,
+    name: &'a str,
+) -> impl Iterator<Item = Node<'a, 'i>> + 'a {
+    node.children()
+        .filter(move |c| c.is_element() && c.tag_name().name() == name)
+}
+
+/// Follows a `/`-separated chain of child names.
+pub(crate) fn descend<'a, 'i>(node: Node<'a, 'i>, chain: &str) -> Option<Node<'a, 'i>> {
+    chain.split('/').try_fold(node, |n, name| child(n, name))
+}
+
+/// The trimmed text of an element (empty for `<X/>`).
+pub(crate) fn own_text<'a>(node: Node<'a, '_>) -> &'a str {
+    node.text().map_or("", str::trim)
+}
+
+/// The child `name`, or an error naming the parent.
+pub(crate) fn req<'a, 'i>(node: Node<'a, 'i>, name: &str) -> Result<Node<'a, 'i>, ImportError> {
+    child(node, name).ok_or_else(|| {
+        ImportError::at(
+            ErrorKind::Missing,
+            format!("<{}> has no <{name}>", node.tag_name().name()),
+            node,
+        )
+    })
+}
+
+/// The trimmed text of child `name` (required).
+pub(crate) fn text<'a>(node: Node<'a, '_>, name: &str) -> Result<&'a str, ImportError> {
+    req(node, name).map(own_text)
+}
+
+/// The trimmed text of child `name`, if present.
+pub(crate) fn opt_text<'a>(node: Node<'a, '_>, name: &str) -> Option<&'a str> {
+    child(node, name).map(own_text)
+}
+
+/// A plain number (AnimatLab writes `1e-008`, `-0.0515`, `5e+010`).
+pub(crate) fn number(node: Node<'_, '_>) -> Result<f64, ImportError> {
+    let t = own_text(node);
+    parse_f64(t).ok_or_else(|| {
+        ImportError::at(
+            ErrorKind::BadValue,
+            format!("<{}> is not a number: {t:?}", node.tag_name().name()),
+            node,
+        )
+    })
+}
+
+/// Parses a finite number.
+pub(crate) fn parse_f64(t: &str) -> Option<f64> {
+    t.trim().parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// The number in child `name` (required).
+pub(crate) fn num(node: Node<'_, '_>, name: &str) -> Result<f64, ImportError> {
+    number(req(node, name)?)
+}
+
+/// A `True`/`False` element.
+pub(crate) fn boolean(node: Node<'_, '_>) -> Result<bool, ImportError> {
+    let t = own_text(node);
+    if t.eq_ignore_ascii_case("true") || t == "1" {
+        Ok(true)
+    } else if t.eq_ignore_ascii_case("false") || t == "0" {
+        Ok(false)
+    } else {
+        Err(ImportError::at(
+            ErrorKind::BadValue,
+            format!("<{}> is not True or False: {t:?}", node.tag_name().name()),
+            node,
+        ))
+    }
+}
+
+/// The boolean in child `name` (required).
+pub(crate) fn flag(node: Node<'_, '_>, name: &str) -> Result<bool, ImportError> {
+    boolean(req(node, name)?)
+}
+
+/// The boolean in child `name`, or `default` when the child is absent.
+pub(crate) fn flag_or(node: Node<'_, '_>, name: &str, default: bool) -> Result<bool, ImportError> {
+    child(node, name).map_or(Ok(default), boolean)
+}
+
+/// The power of ten of a ScaledNumber `Scale` name (`ScaledNumber.vb`'s enum).
+pub(crate) fn scale_exponent(name: &str) -> Option<i32> {
+    Some(match name {
+        "Tera" => 12,
+        "Giga" => 9,
+        "Mega" => 6,
+        "Kilo" => 3,
+        "None" => 0,
+        "centi" => -2,
+        "milli" => -3,
+        "micro" => -6,
+        "nano" => -9,
+        "pico" => -12,
+        "femto" => -15,
+        _ => return None,
+    })
+}
+
+/// The multiplier for a power of ten. A table, not `powi`, so that a value read as
+/// `Value="-60" Scale="milli"` and one read as `-60` mV give the same bits.
+pub(crate) fn ten_to(exp: i32) -> f64 {
+    match exp {
+        12 => 1e12,
+        9 => 1e9,
+        6 => 1e6,
+        3 => 1e3,
+        0 => 1.0,
+        -2 => 1e-2,
+        -3 => 1e-3,
+        -6 => 1e-6,
+        -9 => 1e-9,
+        -12 => 1e-12,
+        -15 => 1e-15,
+        other => 10f64.powi(other),
+    }
+}
+
+/// A ScaledNumber element `<X Value=".." Scale=".." Actual=".."/>`: `Value · 10^Scale`.
+/// The GUI reloads from Value and Scale, so this does too; an unknown Scale is an error.
+pub(crate) fn scaled_value(node: Node<'_, '_>) -> Result<f64, ImportError> {
+    let name = node.tag_name().name();
+    let Some(value) = node.attribute("Value") else {
+        return Err(ImportError::at(
+            ErrorKind::BadValue,
+            format!("<{name}> is not a scaled number (it has no Value attribute)"),
+            node,
+        ));
+    };
+    let Some(v) = parse_f64(value) else {
+        return Err(ImportError::at(
+            ErrorKind::BadValue,
+            format!("<{name}> Value is not a number: {value:?}"),
+            node,
+        ));
+    };
+    let scale = node.attribute("Scale").unwrap_or("None");
+    let Some(exp) = scale_exponent(scale) else {
+        return Err(ImportError::at(
+            ErrorKind::UnknownScale,
+            format!(
+                "<{name}> has an unknown unit scale {scale:?} (known: Tera Giga Mega Kilo None centi milli micro nano pico femto)"
+            ),
+            node,
+        ));
+    };
+    Ok(v * ten_to(exp))
+}
+
+/// The ScaledNumber in child `name` (required).
+pub(crate) fn scaled(node: Node<'_, '_>, name: &str) -> Result<f64, ImportError> {
+    scaled_value(req(node, name)?)
+}

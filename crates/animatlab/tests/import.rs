@@ -1,0 +1,675 @@
+//! Import tests: the hand-written fixtures under `tests/fixtures/animatlab/` (each error
+//! class, limits, the mapping) and the real AnimatLab files in `shared/animatlab-samples`
+//! (counts from their README, cross-format agreement, round trips through the printer,
+//! parser, lowering and checks).
+
+use std::path::PathBuf;
+
+use spinal_animatlab::model::{Model, SynapseKind};
+use spinal_animatlab::{
+    import, read_model, Disposition, ErrorKind, ImportOptions, Imported, ItemKind,
+};
+use spinal_syntax::ast::{ItemKind as AItem, ValueKind};
+use spinal_syntax::source::SourceMap;
+
+fn fixture(name: &str) -> String {
+    let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/animatlab")).join(name);
+    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("fixture {}: {e}", p.display()))
+}
+
+fn sample(name: &str) -> Option<String> {
+    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/animatlab-samples"));
+    let p = dir.join(name);
+    match std::fs::read_to_string(&p) {
+        Ok(t) => Some(t),
+        Err(_) => {
+            println!("skipping: AnimatLab sample {} is not present", p.display());
+            None
+        }
+    }
+}
+
+fn opts() -> ImportOptions {
+    ImportOptions::default()
+}
+
+fn import_ok(name: &str, text: &str) -> Imported {
+    match import(name, text, &opts()) {
+        Ok(i) => i,
+        Err(e) => panic!("{name}: {e}"),
+    }
+}
+
+/// Parses the printed text back, checks it equals the AST, lowers and checks it; returns
+/// the checked network.
+fn round_trip(name: &str, imp: &Imported) -> spinal_net::CheckedNetwork {
+    let mut sources = SourceMap::new();
+    let file = sources.add(format!("{name}.snn"), imp.text.clone());
+    let ast = spinal_syntax::parse(file, &imp.text)
+        .unwrap_or_else(|d| panic!("{name}: printed text does not parse: {d:?}\n{}", imp.text));
+    assert!(
+        spinal_syntax::same_modulo_spans(&ast, &imp.ast),
+        "{name}: parse(print(ast)) differs from the AST"
+    );
+    assert_eq!(spinal_syntax::print(&ast), imp.text, "{name}: printing is not stable");
+    let (net, diags) = spinal_net::lower_asts(&[&ast], &sources);
+    assert!(
+        !diags.has_errors(),
+        "{name}: lowering failed: {:?}\n{}",
+        diags.items(),
+        imp.text
+    );
+    let net = net.unwrap_or_else(|| panic!("{name}: no network"));
+    match spinal_net::check(net) {
+        Ok(c) => c,
+        Err(d) => panic!("{name}: check failed: {:?}\n{}", d.items(), imp.text),
+    }
+}
+
+fn neuron_decl<'a>(imp: &'a Imported, name: &str) -> &'a spinal_syntax::ast::NeuronDecl {
+    imp.ast
+        .items
+        .iter()
+        .find_map(|i| match &i.kind {
+            AItem::Neuron(n) if n.name.name == name => Some(n),
+            _ => None,
+        })
+        .unwrap_or_else(|| panic!("no neuron {name} in\n{}", imp.text))
+}
+
+/// A neuron parameter's SI value: its own override or its params set's value.
+fn neuron_param(imp: &Imported, neuron: &str, param: &str) -> f64 {
+    let n = neuron_decl(imp, neuron);
+    let own = n.params.iter().find(|p| p.name.name == param);
+    let p = own.or_else(|| {
+        imp.ast.items.iter().find_map(|i| match &i.kind {
+            AItem::Params(s) if s.name.name == n.base.name => {
+                s.params.iter().find(|p| p.name.name == param)
+            }
+            _ => None,
+        })
+    });
+    let p = p.unwrap_or_else(|| panic!("{neuron}.{param} not set\n{}", imp.text));
+    p.value
+        .as_quantity()
+        .map(|q| q.value_si)
+        .unwrap_or_else(|| panic!("{neuron}.{param} is not a number"))
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-30)
+}
+
+// ---- hand-written fixtures ------------------------------------------------------------
+
+#[test]
+fn minimal_asim_maps_every_supported_element() {
+    let imp = import_ok("minimal.asim", &fixture("minimal.asim"));
+    let c = imp.report.counts;
+    assert_eq!((c.spiking_neurons, c.graded_neurons), (2, 1), "{}", imp.report.render());
+    assert_eq!(
+        (c.spiking_synapses, c.graded_synapses, c.electrical_synapses),
+        (2, 1, 1)
+    );
+    assert_eq!((c.sensors, c.motors, c.tonic_stimuli), (2, 1, 1));
+    // Size 2, τ 5 ms: C = 10 nF, g_leak = 2 µS; AHP per unit area, scaled by Size.
+    assert!(close(neuron_param(&imp, "post_b", "C"), 10e-9));
+    assert!(close(neuron_param(&imp, "post_b", "g_leak"), 2e-6));
+    assert!(close(neuron_param(&imp, "post_b", "g_ahp"), 2e-6));
+    assert!(close(neuron_param(&imp, "post_b", "noise_v"), 0.5e-3));
+    // The constant stimulus (3 nA) is folded into the tonic current.
+    assert!(close(neuron_param(&imp, "post_b", "I"), 3e-9));
+    assert!(close(neuron_param(&imp, "pre_a", "I"), 2e-9));
+    // A Ca burster starting at the bottom of its burst.
+    assert!(close(neuron_param(&imp, "ext_mv", "V_init"), -0.1 + 7.408e-3));
+    assert!(close(neuron_param(&imp, "ext_mv", "h_init"), 0.0208));
+    assert!(close(neuron_param(&imp, "ext_mv", "m_slope"), 45.81));
+    assert_eq!(neuron_decl(&imp, "ext_mv").base.name, "animatlab_graded");
+    // The spiking link: G·Size_post = 3 µS, delay kept, facilitation as stp.
+    let conn = imp
+        .ast
+        .items
+        .iter()
+        .find_map(|i| match &i.kind {
+            AItem::Connection(c) if c.synapse.name == "nicotinic_ach" => Some(c),
+            _ => None,
+        })
+        .expect("spiking connection");
+    let g = conn.params.iter().find(|p| p.name.name == "g_max").expect("g_max");
+    assert!(close(g.value.as_quantity().map_or(0.0, |q| q.value_si), 3e-6));
+    assert!(imp.text.contains("stp = facilitate(1.5, 100 ms)"), "{}", imp.text);
+    // Lost: the windowed stimulus, the FR neuron and its synapse, the body parts.
+    assert_eq!(imp.report.count(ItemKind::Stimulus, Disposition::Lost), 1);
+    assert_eq!(imp.report.count(ItemKind::FiringRateNeuron, Disposition::Lost), 1);
+    assert_eq!(imp.report.count(ItemKind::FiringRateSynapse, Disposition::Lost), 1);
+    assert_eq!(imp.report.count(ItemKind::BodyPart, Disposition::Lost), 4);
+    let render = imp.report.render();
+    assert!(render.contains("minimal.asim:"), "{render}");
+    assert!(render.contains("`Pulse A`"), "{render}");
+    round_trip("minimal_asim", &imp);
+}
+
+#[test]
+fn body_interface_names_the_parts_in_use() {
+    let imp = import_ok("minimal.asim", &fixture("minimal.asim"));
+    assert!(imp.text.contains("sensor knee_angle : angle"), "{}", imp.text);
+    assert!(imp.text.contains("sensor shank_contact : force"), "{}", imp.text);
+    assert!(imp.text.contains("muscle knee_extensor"), "{}", imp.text);
+    assert!(imp.text.contains("sense knee_angle -> pre_a : linear(gain = 12.82 nA/rad)"), "{}", imp.text);
+    assert!(
+        imp.text.contains("sense shank_contact -> post_b : sigmoid(max = 10 nA, mid = 0.7 N, slope = 25 /N)"),
+        "{}",
+        imp.text
+    );
+    // The muscle's stimulus–tension curve (A −40 mV, C 150 /V) is the motor transfer.
+    assert!(
+        imp.text.contains("motor ext_mv -> knee_extensor : sigmoid(max = 1, mid = -40 mV, slope = 0.15 /mV)"),
+        "{}",
+        imp.text
+    );
+    assert_eq!(imp.report.count(ItemKind::Adapter, Disposition::Approximated), 1);
+}
+
+#[test]
+fn minimal_aproj_resolves_subsystems_and_off_page_connectors() {
+    let imp = import_ok("minimal.aproj", &fixture("minimal.aproj"));
+    let m = &imp.model;
+    assert_eq!(m.neurons.len(), 2, "{}", imp.report.render());
+    assert_eq!(m.connections.len(), 1);
+    assert_eq!(m.connections[0].source, "n-a", "the OffPage stands for Pre A");
+    assert!(close(m.connections[0].delay, 1.5e-3));
+    // JointRotationDeg: the sigmoid's midpoint stays 15 deg, its slope becomes per radian.
+    assert!(imp.text.contains("mid = 15 deg"), "{}", imp.text);
+    let slope = 5.0 * 180.0 / std::f64::consts::PI;
+    assert!(imp.text.contains(&format!("slope = {} /rad", format_12(slope))), "{}", imp.text);
+    // A stimulus on from 0 s to the end (5 s) is constant.
+    assert!(close(neuron_param(&imp, "post_b", "I"), 3e-9));
+    round_trip("minimal_aproj", &imp);
+}
+
+fn format_12(v: f64) -> String {
+    let r: f64 = format!("{v:.12e}").parse().unwrap_or(v);
+    format!("{r}")
+}
+
+#[test]
+fn malformed_xml_reports_line_and_column() {
+    let e = import("malformed.asim", &fixture("malformed.asim"), &opts()).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Malformed, "{e}");
+    assert_eq!(e.line, 171, "{e}");
+    assert!(e.column > 1, "{e}");
+    assert!(e.to_string().starts_with("malformed.asim:171:"), "{e}");
+    assert!(e.to_string().contains("error[E0701]"), "{e}");
+}
+
+#[test]
+fn a_synapse_to_a_missing_neuron_is_an_error_at_its_target_id() {
+    let text = fixture("dangling_synapse.asim");
+    let e = import("dangling_synapse.asim", &text, &opts()).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::DanglingId, "{e}");
+    assert!(e.message.contains("n-missing"), "{e}");
+    let path = e.element.clone().unwrap_or_default();
+    assert!(path.ends_with("Connexions/Connexion[3]/TargetID"), "{path}");
+    let line = text.lines().position(|l| l.contains("n-missing")).map_or(0, |i| i as u32 + 1);
+    assert_eq!(e.line, line);
+}
+
+#[test]
+fn an_off_page_connector_to_nothing_is_an_error() {
+    let e = import("dangling_offpage.aproj", &fixture("dangling_offpage.aproj"), &opts()).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::DanglingId, "{e}");
+    assert!(e.message.contains("n-gone"), "{e}");
+    assert!(e.element.as_deref().unwrap_or("").ends_with("LinkedNodeID"), "{e}");
+}
+
+#[test]
+fn an_unknown_unit_scale_is_an_error_naming_the_element() {
+    let e = import("unknown_scale.aproj", &fixture("unknown_scale.aproj"), &opts()).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::UnknownScale, "{e}");
+    assert!(e.message.contains("\"mili\""), "{e}");
+    assert!(e.element.as_deref().unwrap_or("").ends_with("Node[1]/TimeConstant"), "{e}");
+    assert!(e.line > 0 && e.column > 0);
+}
+
+#[test]
+fn an_entity_expansion_bomb_is_refused() {
+    let e = import("entity_bomb.asim", &fixture("entity_bomb.asim"), &opts()).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Limit, "{e}");
+    assert!(e.message.contains("DTD"), "{e}");
+}
+
+#[test]
+fn deep_nesting_is_refused_without_overflowing_the_stack() {
+    let e = import("deep_nesting.asim", &fixture("deep_nesting.asim"), &opts()).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Limit, "{e}");
+    assert!(e.message.contains("deeper than 256"), "{e}");
+    // Far deeper than any file, and still an error, not a crash.
+    let depth = 200_000;
+    let text = format!("<Simulation>{}{}</Simulation>", "<X>".repeat(depth), "</X>".repeat(depth));
+    let e = import("deeper.asim", &text, &opts()).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Limit, "{e}");
+}
+
+/// A valid `.asim` with `n` neurons in a chain (for size limits and speed).
+fn generated_asim(n: usize) -> String {
+    let base = fixture("psp.asim");
+    let start = base.find("<Neuron>").expect("neuron");
+    let end = base.find("</Neurons>").expect("neurons end");
+    let one = &base[start..base[start..].find("</Neuron>").map_or(end, |i| start + i + 9)];
+    let mut neurons = String::new();
+    let mut cx = String::new();
+    for i in 0..n {
+        neurons.push_str(&one.replace("n-pre", &format!("n-{i}")).replace("<Name>Pre<", &format!("<Name>Cell {i}<")));
+        neurons.push('\n');
+        if i > 0 {
+            cx.push_str(&format!(
+                "<Connexion>\n<ID>cx-{i}</ID>\n<SourceID>n-{}</SourceID>\n<TargetID>n-{i}</TargetID>\n<Type>0</Type>\n<SynapseTypeID>syn-epsp</SynapseTypeID>\n<Delay>0</Delay>\n<G>0.5</G>\n</Connexion>\n",
+                i - 1
+            ));
+        }
+    }
+    let cx_start = base.find("<Connexions>").expect("cx") + "<Connexions>\n".len();
+    let cx_end = base.find("</Connexions>").expect("cx end");
+    format!("{}{}{}{}{}", &base[..start], neurons, &base[end..cx_start], cx, &base[cx_end..])
+}
+
+#[test]
+fn the_size_limit_is_enforced_before_parsing() {
+    let big = generated_asim(1500);
+    assert!(big.len() > 1_000_000, "{}", big.len());
+    let small_limit = ImportOptions {
+        max_bytes: 1_000_000,
+        ..ImportOptions::default()
+    };
+    let e = import("big.asim", &big, &small_limit).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::TooLarge, "{e}");
+    let imp = import_ok("big.asim", &big);
+    assert_eq!(imp.model.neurons.len(), 1500);
+    assert_eq!(imp.model.connections.len(), 1499);
+    // Over the default 64 MiB: refused without being parsed.
+    let huge = " ".repeat(64 * 1024 * 1024 + 1);
+    let e = import("huge.asim", &huge, &opts()).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::TooLarge, "{e}");
+}
+
+#[test]
+fn strict_mode_makes_a_loss_an_error() {
+    let strict = ImportOptions {
+        strict: true,
+        ..ImportOptions::default()
+    };
+    let e = import("minimal.asim", &fixture("minimal.asim"), &strict).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
+    assert!(e.line > 0, "{e}");
+    // The PSP fixture has nothing it cannot represent.
+    assert!(import("psp.asim", &fixture("psp.asim"), &strict).is_ok());
+}
+
+#[test]
+fn a_non_animatlab_root_is_an_error() {
+    let e = import("x.asim", "<Foo/>", &opts()).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::NotAnimatLab, "{e}");
+}
+
+/// AnimatLab's own update for the postsynaptic cell (`animatlab-format.md` §5–6, engine
+/// units): the pooled conductance jumps by G when the spike arrives, is used, then decays;
+/// `E ← E·DCE + g (E_syn − Vrest)(1 − DCE)/Gtot` with `Gtot = 1 + g`, `DCE = exp(−Gtot dt/τ)`.
+fn animatlab_psp(steps: usize, arrive: usize, g: f64, decay: f64, e_syn: f64, v_rest: f64, tau: f64, dt: f64) -> Vec<f64> {
+    let mut e = 0.0;
+    let mut gk = 0.0;
+    let mut out = Vec::with_capacity(steps);
+    for s in 0..steps {
+        if s == arrive {
+            gk += g;
+        }
+        let gtot = 1.0 + gk;
+        let dce = (-gtot * dt / tau).exp();
+        e = e * dce + gk * (e_syn - v_rest) * (1.0 - dce) / gtot;
+        gk *= (-dt / decay).exp();
+        out.push(v_rest + e);
+    }
+    out
+}
+
+#[test]
+fn an_imported_spiking_synapse_reproduces_animatlabs_psp() {
+    let imp = import_ok("psp.asim", &fixture("psp.asim"));
+    let checked = round_trip("psp", &imp);
+    let mut compiled = spinal_net::compile(&checked);
+    let idx = |name: &str| {
+        compiled
+            .neuron_names
+            .iter()
+            .position(|n| n == name)
+            .unwrap_or_else(|| panic!("no neuron {name}"))
+    };
+    let (pre, post) = (idx("pre"), idx("post"));
+    // Make the presynaptic cell fire once, in the first step (θ −40 mV).
+    compiled.spec.neurons[pre].v_init = -0.030;
+    let mut k = spinal_kernel::Kernel::new(&compiled.spec).expect("valid spec");
+    let dt = k.dt();
+    assert!(close(dt, 0.2e-3));
+    let steps = 400;
+    let mut v = Vec::new();
+    let mut pre_spikes = Vec::new();
+    for s in 0..steps {
+        k.step().expect("no divergence");
+        if k.spikes().iter().any(|n| n.index() == pre) {
+            pre_spikes.push(s);
+        }
+        v.push(k.voltage(spinal_kernel::NeuronId(post as u32)));
+    }
+    assert_eq!(pre_spikes, vec![0], "the presynaptic cell fires once");
+    // AnimatLab units: ms, mV, µS.  Post: Vrest −65 mV, τ 8 ms, Size 2; link G 1.5 µS,
+    // E_syn −10 mV, decay 10 ms, delay 1 ms = 5 steps.
+    let onset = v.iter().position(|x| (x - -0.065).abs() > 1e-12).expect("a PSP");
+    let expected_onset = 1 + 5;
+    assert!(
+        onset.abs_diff(expected_onset) <= 1,
+        "PSP onset at step {onset}, expected {expected_onset}"
+    );
+    let reference = animatlab_psp(steps, onset, 1.5, 10.0, -10.0, -65.0, 8.0, 0.2);
+    for (s, (a, b)) in v.iter().zip(&reference).enumerate() {
+        let b = b * 1e-3;
+        assert!((a - b).abs() < 1e-9, "step {s}: spinal {a} V, AnimatLab {b} V");
+    }
+    let peak = reference.iter().copied().fold(f64::MIN, f64::max);
+    assert!(peak > -65.0 + 5.0, "a PSP of a few mV: peak {peak} mV");
+}
+
+// ---- the real AnimatLab files ---------------------------------------------------------
+
+fn lost(imp: &Imported, kind: ItemKind) -> usize {
+    imp.report.count(kind, Disposition::Lost)
+}
+
+#[test]
+fn spiking_chemical_synapses_sample() {
+    let Some(text) = sample("AnimatLabPublicSource_SpikingChemicalSynapses.aproj") else {
+        return;
+    };
+    let imp = import_ok("SpikingChemicalSynapses.aproj", &text);
+    let m = &imp.model;
+    let names: Vec<&str> = m.neurons.iter().map(|n| n.name.as_str()).collect();
+    assert_eq!(m.neurons.len(), 3);
+    for n in ["1", "2", "3"] {
+        assert!(names.contains(&n), "{names:?}");
+    }
+    assert_eq!(imp.report.counts.spiking_neurons, 3);
+    for n in &m.neurons {
+        assert!(close(n.v_rest, -0.06) && close(n.tau, 5e-3) && close(n.threshold, -0.04));
+        assert!(close(n.rel_accom, 0.3) && close(n.ahp_g, 1e-6) && close(n.ahp_tau, 3e-3));
+    }
+    assert_eq!(m.connections.len(), 2);
+    let by_name = |id: &str| m.neuron(id).map_or("", |n| n.name.as_str());
+    let mut links: Vec<(String, String, String, f64)> = m
+        .connections
+        .iter()
+        .map(|c| {
+            let t = m.synapse_type(&c.type_id).map_or("", |t| t.name.as_str());
+            (by_name(&c.source).to_string(), by_name(&c.target).to_string(), t.to_string(), c.g)
+        })
+        .collect();
+    links.sort_by(|a, b| a.0.cmp(&b.0));
+    assert_eq!((links[0].0.as_str(), links[0].1.as_str(), links[0].2.as_str()), ("1", "3", "Nicotinic ACh"));
+    assert!(close(links[0].3, 1.5e-6));
+    assert_eq!((links[1].0.as_str(), links[1].1.as_str(), links[1].2.as_str()), ("2", "3", "Hyperpolarizing IPSP"));
+    assert!(close(links[1].3, 0.5e-6));
+    for t in &m.synapse_types {
+        let SynapseKind::Spiking(s) = &t.kind else {
+            panic!("{} is not spiking", t.name)
+        };
+        match t.name.as_str() {
+            "Hyperpolarizing IPSP" => assert!(close(s.e_syn, -0.07) && close(s.decay, 0.01) && close(s.rel_facil, 1.5)),
+            "Nicotinic ACh" => assert!(close(s.e_syn, -0.01) && close(s.decay, 0.015) && close(s.rel_facil, 2.5)),
+            other => panic!("unexpected type {other}"),
+        }
+    }
+    // 10 types defined (5 spiking, 3 non-spiking, 2 electrical); 8 unused.
+    assert_eq!(imp.report.count(ItemKind::SynapseType, Disposition::Ignored), 8);
+    round_trip("spiking_chemical_synapses", &imp);
+}
+
+#[test]
+fn ion_channel_half_centers_sample() {
+    let Some(text) = sample("AnimatLabPublicSource_IonChannel_HalfCenters.aproj") else {
+        return;
+    };
+    let imp = import_ok("IonChannel_HalfCenters.aproj", &text);
+    let m = &imp.model;
+    assert_eq!(m.neurons.len(), 2);
+    for n in &m.neurons {
+        assert!(["A", "B"].contains(&n.name.as_str()));
+        assert!(close(n.v_rest, -0.0515) && close(n.tau, 0.185e-3) && close(n.threshold, -0.045));
+        assert!(close(n.rel_accom, 0.4) && close(n.noise, 0.1e-3));
+        assert_eq!(n.ion_channels, 3);
+    }
+    assert_eq!(lost(&imp, ItemKind::IonChannel), 6);
+    assert_eq!(m.connections.len(), 2);
+    let t = m.synapse_type(&m.connections[0].type_id).expect("type");
+    assert_eq!(t.name, "Hyperpolarizing IPSP");
+    let SynapseKind::Spiking(s) = &t.kind else { panic!("spiking") };
+    assert!(close(s.decay, 0.1));
+    for c in &m.connections {
+        assert!(close(c.g, 0.5e-6));
+    }
+    assert!(m.connections[0].source == m.connections[1].target && m.connections[0].target == m.connections[1].source);
+    round_trip("ion_channel_half_centers", &imp);
+}
+
+#[test]
+fn stretch_reflex_sample() {
+    let Some(text) = sample("AnimatLabPublicSource_StretchReflex.aproj") else {
+        return;
+    };
+    let imp = import_ok("StretchReflex.aproj", &text);
+    let c = imp.report.counts;
+    assert_eq!((c.spiking_neurons, c.graded_neurons), (4, 4), "{}", imp.report.render());
+    let spiking: Vec<&str> = imp.model.neurons.iter().filter(|n| n.threshold <= 0.0).map(|n| n.name.as_str()).collect();
+    for n in ["Bicep Activate", "Tricep Activate", "Bicep Stretch Activate", "Tricep Stretch Activate"] {
+        assert!(spiking.contains(&n), "{spiking:?}");
+    }
+    for n in imp.model.neurons.iter().filter(|n| n.threshold > 0.0) {
+        assert!(["SB MN", "ST MN", "SB SN", "ST SN"].contains(&n.name.as_str()), "{}", n.name);
+        assert!(close(n.v_rest, -0.1) && close(n.tau, 0.1));
+    }
+    assert_eq!(lost(&imp, ItemKind::FiringRateNeuron), 2);
+    assert_eq!(imp.model.connections.len(), 4);
+    assert_eq!(c.spiking_synapses, 4);
+    // 8 adapter nodes: each imported or reported.
+    let adapters = c.sensors + c.motors + lost(&imp, ItemKind::Adapter) + imp.report.count(ItemKind::Adapter, Disposition::Ignored);
+    assert_eq!(adapters, 8, "{}", imp.report.render());
+    assert_eq!(c.sensors, 2, "the two Ia adapters");
+    assert!(imp.text.contains("sensor"), "{}", imp.text);
+    // The InverseMuscleCurrent stimuli (data files not included) are reported.
+    assert!(imp.report.render().contains("InverseMuscleCurrent"));
+    round_trip("stretch_reflex", &imp);
+}
+
+#[test]
+fn contact_sensor_sample() {
+    let Some(text) = sample("AnimatLabPublicSource_ContactSensor.aproj") else {
+        return;
+    };
+    let imp = import_ok("ContactSensor.aproj", &text);
+    let c = imp.report.counts;
+    assert_eq!((c.spiking_neurons, c.graded_neurons), (2, 0));
+    assert_eq!(lost(&imp, ItemKind::FiringRateNeuron), 4);
+    // The FR synapse Ground → Arm Down goes through an OffPage node.
+    assert_eq!(lost(&imp, ItemKind::FiringRateSynapse), 1);
+    // 6 adapters: JointRotation → AEP and PEP imported; the four on FR neurons reported.
+    assert_eq!(c.sensors, 2, "{}", imp.report.render());
+    assert_eq!(lost(&imp, ItemKind::Adapter), 4, "{}", imp.report.render());
+    round_trip("contact_sensor", &imp);
+}
+
+fn simple_cpg_checks(imp: &Imported) {
+    let m = &imp.model;
+    assert_eq!(m.neurons.len(), 6);
+    assert_eq!(imp.report.counts.graded_neurons, 6);
+    let names: Vec<&str> = m.neurons.iter().map(|n| n.name.as_str()).collect();
+    for n in ["Flx HC", "Ext HC", "Flx IN", "Ext IN", "CPG Speed", "Input"] {
+        assert!(names.contains(&n), "{names:?}");
+    }
+    for n in &m.neurons {
+        assert!(close(n.threshold, 0.05));
+        let hc = n.name.ends_with("HC");
+        assert_eq!(n.g_ca > 0.0, hc, "{}", n.name);
+        if hc {
+            assert!(close(n.g_ca, 1e-6) && close(n.ca_act.mid, -0.04) && close(n.ca_act.slope, 45.81));
+            assert!(close(n.ca_act.tau, 2e-3) && close(n.ca_deact.mid, -0.06) && close(n.ca_deact.tau, 0.581));
+        }
+        if n.name == "CPG Speed" {
+            assert!(close(n.tonic, 4e-9));
+        }
+    }
+    assert_eq!(m.connections.len(), 7);
+    assert_eq!(imp.report.counts.graded_synapses, 7);
+    assert!(m.connections.iter().all(|c| matches!(
+        m.synapse_type(&c.type_id).map(|t| &t.kind),
+        Some(SynapseKind::Graded(_))
+    )));
+    let used: std::collections::BTreeSet<&str> = m.connections.iter().filter_map(|c| m.synapse_type(&c.type_id)).map(|t| t.name.as_str()).collect();
+    assert_eq!(used.into_iter().collect::<Vec<_>>(), ["Dep CPG Speed", "Dep EPSP CPG", "Dep Input", "Hyp IPSP CPG", "Hyp IPSP CPG 2"]);
+    // 5 + 5 + 2 types defined; 7 unused.
+    assert_eq!(imp.report.count(ItemKind::SynapseType, Disposition::Ignored), 7);
+    assert!(m.modules.iter().all(|md| close(md.ca_equil, 0.05)));
+    // Both current stimuli are time-windowed: reported, not imported.
+    assert_eq!(lost(&imp, ItemKind::Stimulus), 2);
+}
+
+#[test]
+fn simple_cpg_sample_in_both_formats() {
+    let (Some(aproj), Some(asim)) = (
+        sample("buckbaskin-animatlab_SimpleCPG.aproj"),
+        sample("buckbaskin-animatlab_SimpleCPG_Standalone.asim"),
+    ) else {
+        return;
+    };
+    let a = import_ok("SimpleCPG.aproj", &aproj);
+    let b = import_ok("SimpleCPG_Standalone.asim", &asim);
+    assert!(matches!(a.model.format, spinal_animatlab::model::Format::Aproj { version: 3 }));
+    simple_cpg_checks(&a);
+    simple_cpg_checks(&b);
+    same_model(&a.model, &b.model);
+    let ca = spinal_net::Compiled::new(&round_trip("simple_cpg_aproj", &a));
+    let cb = spinal_net::Compiled::new(&round_trip("simple_cpg_asim", &b));
+    let d = spinal_net::diff(&ca, &cb);
+    assert!(d.is_empty(), "the two exports compile differently:\n{d}");
+    assert_eq!(ca.hash, cb.hash);
+}
+
+/// Equal up to element positions, the model name and the format.
+fn same_model(a: &Model, b: &Model) {
+    let f = |x: f64, y: f64, what: &str| assert!(close(x, y), "{what}: {x} vs {y}");
+    assert_eq!(a.neurons.len(), b.neurons.len());
+    for (x, y) in a.neurons.iter().zip(&b.neurons) {
+        assert_eq!((&x.id, &x.name, &x.module, x.enabled), (&y.id, &y.name, &y.module, y.enabled));
+        for (what, p, q) in [
+            ("tonic", x.tonic, y.tonic),
+            ("noise", x.noise, y.noise),
+            ("v_rest", x.v_rest, y.v_rest),
+            ("size", x.size, y.size),
+            ("tau", x.tau, y.tau),
+            ("threshold", x.threshold, y.threshold),
+            ("rel_accom", x.rel_accom, y.rel_accom),
+            ("tau_accom", x.tau_accom, y.tau_accom),
+            ("ahp_g", x.ahp_g, y.ahp_g),
+            ("ahp_tau", x.ahp_tau, y.ahp_tau),
+            ("g_ca", x.g_ca, y.g_ca),
+            ("m mid", x.ca_act.mid, y.ca_act.mid),
+            ("m slope", x.ca_act.slope, y.ca_act.slope),
+            ("m tau", x.ca_act.tau, y.ca_act.tau),
+            ("h mid", x.ca_deact.mid, y.ca_deact.mid),
+            ("h slope", x.ca_deact.slope, y.ca_deact.slope),
+            ("h tau", x.ca_deact.tau, y.ca_deact.tau),
+        ] {
+            f(p, q, &format!("{} {what}", x.name));
+        }
+        assert_eq!(x.burst_init_at_bottom, y.burst_init_at_bottom);
+    }
+    assert_eq!(a.synapse_types.len(), b.synapse_types.len());
+    for (x, y) in a.synapse_types.iter().zip(&b.synapse_types) {
+        assert_eq!((&x.id, &x.name), (&y.id, &y.name));
+        match (&x.kind, &y.kind) {
+            (SynapseKind::Graded(p), SynapseKind::Graded(q)) => {
+                f(p.e_syn, q.e_syn, "e_syn");
+                f(p.syn_amp, q.syn_amp, "syn_amp");
+                f(p.thresh_v, q.thresh_v, "thresh");
+                f(p.sat_v, q.sat_v, "sat");
+            }
+            (SynapseKind::Spiking(p), SynapseKind::Spiking(q)) => {
+                f(p.e_syn, q.e_syn, "e_syn");
+                f(p.syn_amp, q.syn_amp, "syn_amp");
+                f(p.decay, q.decay, "decay");
+                f(p.rel_facil, q.rel_facil, "rel_facil");
+                f(p.max_rel_cond, q.max_rel_cond, "max_rel_cond");
+            }
+            (SynapseKind::Electrical(p), SynapseKind::Electrical(q)) => {
+                f(p.low, q.low, "low");
+                f(p.high, q.high, "high");
+            }
+            _ => panic!("{} differs in kind", x.name),
+        }
+    }
+    assert_eq!(a.connections.len(), b.connections.len());
+    for (x, y) in a.connections.iter().zip(&b.connections) {
+        assert_eq!((&x.id, &x.source, &x.target, &x.type_id), (&y.id, &y.source, &y.target, &y.type_id));
+        f(x.g, y.g, "g");
+        f(x.delay, y.delay, "delay");
+    }
+    assert_eq!(a.modules.len(), b.modules.len());
+    for (x, y) in a.modules.iter().zip(&b.modules) {
+        assert_eq!(x.id, y.id);
+        for (what, p, q) in [
+            ("dt", x.time_step, y.time_step),
+            ("spike peak", x.spike_peak, y.spike_peak),
+            ("E_ahp", x.ahp_equil, y.ahp_equil),
+            ("E_ca", x.ca_equil, y.ca_equil),
+            ("t_ref", x.refractory, y.refractory),
+        ] {
+            f(p, q, what);
+        }
+    }
+    assert_eq!(a.stimuli.len(), b.stimuli.len());
+    assert_eq!(a.adapters.len(), b.adapters.len());
+    assert_eq!(a.sim_end.is_some(), b.sim_end.is_some());
+}
+
+#[test]
+fn every_sample_reads_the_same_with_read_model_and_is_deterministic() {
+    for name in [
+        "AnimatLabPublicSource_SpikingChemicalSynapses.aproj",
+        "AnimatLabPublicSource_IonChannel_HalfCenters.aproj",
+        "AnimatLabPublicSource_StretchReflex.aproj",
+        "AnimatLabPublicSource_ContactSensor.aproj",
+        "buckbaskin-animatlab_SimpleCPG.aproj",
+        "buckbaskin-animatlab_SimpleCPG_Standalone.asim",
+    ] {
+        let Some(text) = sample(name) else {
+            continue;
+        };
+        let (model, _) = read_model(name, &text, &opts()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let a = import_ok(name, &text);
+        let b = import_ok(name, &text);
+        assert_eq!(model, a.model, "{name}");
+        assert_eq!(a.text, b.text, "{name}: not deterministic");
+        assert_eq!(a.report, b.report, "{name}");
+        // Every declaration carries its AnimatLab ID.
+        for n in &a.model.neurons {
+            assert!(a.text.contains(&format!("// animatlab {}", n.id)), "{name}: {}", n.id);
+        }
+        let ids = a.ast.items.iter().filter(|i| matches!(i.kind, AItem::Neuron(_))).count();
+        assert_eq!(ids, a.model.neurons.len());
+        // Quantities keep units the language knows.
+        for i in &a.ast.items {
+            if let AItem::Neuron(n) = &i.kind {
+                for p in &n.params {
+                    if let ValueKind::Quantity(q) = &p.value.kind {
+                        assert!(spinal_syntax::units::parse_unit(&q.unit).is_ok());
+                    }
+                }
+            }
+        }
+    }
+}
