@@ -1,0 +1,287 @@
+//! Joint angles over the gait cycle, model against the human band (the paper's Fig. 3b).
+//!
+//! Angles are in degrees in the human reference's conventions: hip flexion, knee flexion and
+//! ankle dorsiflexion positive. The gait cycle runs from 0 % (heel strike of the reference
+//! leg) to 100 % (its next heel strike).
+//!
+//! The human reference is data handed in by the caller ([`parse_gait_reference`] reads the
+//! CSV layout of the normative table at run time); nothing of it is built into the program.
+
+use super::svg::{extent, Anchor, Frame, Svg};
+
+/// A curve over the gait cycle with a band around it, sampled at [`GaitCycle::pct`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Band {
+    /// The central curve.
+    pub mean: Vec<f64>,
+    /// Lower edge of the band.
+    pub lo: Vec<f64>,
+    /// Upper edge of the band.
+    pub hi: Vec<f64>,
+}
+
+/// Hip, knee and ankle angles (°) over one gait cycle.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GaitCycle {
+    /// Position in the cycle (%), increasing, usually 0..=100.
+    pub pct: Vec<f64>,
+    /// Hip flexion (°).
+    pub hip: Band,
+    /// Knee flexion (°).
+    pub knee: Band,
+    /// Ankle dorsiflexion (°).
+    pub ankle: Band,
+    /// Vertical ground reaction force of the reference leg (body weights), when known.
+    pub vgrf: Option<Band>,
+}
+
+/// Reads a normative gait table: a CSV with a header row naming `gait_cycle_pct` and, for
+/// each of `hip_flexion_deg`, `knee_flexion_deg`, `ankle_dorsiflexion_deg` (and optionally
+/// `vgrf_bw`), the columns `<name>_min`, `<name>_mean`, `<name>_max`. Other columns are
+/// ignored.
+///
+/// # Errors
+/// A missing column, or a cell that is not a number (naming its row and column).
+pub fn parse_gait_reference(text: &str) -> Result<GaitCycle, String> {
+    let mut rdr = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let headers = rdr
+        .headers()
+        .map_err(|e| format!("gait reference: cannot read the header row: {e}"))?
+        .clone();
+    let col = |name: &str| -> Result<usize, String> {
+        headers
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| format!("gait reference: no column `{name}`"))
+    };
+    let pct_c = col("gait_cycle_pct")?;
+    let triple = |base: &str| -> Result<[usize; 3], String> {
+        Ok([
+            col(&format!("{base}_min"))?,
+            col(&format!("{base}_mean"))?,
+            col(&format!("{base}_max"))?,
+        ])
+    };
+    let hip_c = triple("hip_flexion_deg")?;
+    let knee_c = triple("knee_flexion_deg")?;
+    let ankle_c = triple("ankle_dorsiflexion_deg")?;
+    let vgrf_c = triple("vgrf_bw").ok();
+
+    let mut out = GaitCycle::default();
+    let mut vgrf = Band::default();
+    for (i, rec) in rdr.records().enumerate() {
+        let line = i + 2;
+        let rec = rec.map_err(|e| format!("gait reference: line {line}: {e}"))?;
+        let cell = |c: usize| -> Result<f64, String> {
+            let s = rec.get(c).unwrap_or("");
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    format!(
+                        "gait reference: line {line}, column `{}`: `{s}` is not a number",
+                        headers.get(c).unwrap_or("?")
+                    )
+                })
+        };
+        out.pct.push(cell(pct_c)?);
+        for (band, c) in [
+            (&mut out.hip, hip_c),
+            (&mut out.knee, knee_c),
+            (&mut out.ankle, ankle_c),
+        ] {
+            band.lo.push(cell(c[0])?);
+            band.mean.push(cell(c[1])?);
+            band.hi.push(cell(c[2])?);
+        }
+        if let Some(c) = vgrf_c {
+            vgrf.lo.push(cell(c[0])?);
+            vgrf.mean.push(cell(c[1])?);
+            vgrf.hi.push(cell(c[2])?);
+        }
+    }
+    if out.pct.len() < 2 {
+        return Err("gait reference: fewer than two rows".to_owned());
+    }
+    if out.pct.windows(2).any(|w| w[1] <= w[0]) {
+        return Err("gait reference: `gait_cycle_pct` must increase".to_owned());
+    }
+    out.vgrf = vgrf_c.map(|_| vgrf);
+    Ok(out)
+}
+
+/// Cuts a signal into gait cycles at `strikes` (successive heel-strike times of one leg, s),
+/// resamples each cycle at `points` evenly spaced positions from 0 to 100 % by linear
+/// interpolation, and returns the mean across cycles with a band of ± one standard deviation.
+/// `t` must increase. `None` when there is not one whole cycle inside the signal.
+#[must_use]
+pub fn cycle_band(t: &[f64], y: &[f64], strikes: &[f64], points: usize) -> Option<Band> {
+    let n = t.len().min(y.len());
+    if n < 2 || points < 2 {
+        return None;
+    }
+    let (t, y) = (&t[..n], &y[..n]);
+    let mut cycles: Vec<Vec<f64>> = Vec::new();
+    for w in strikes.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if !(b > a && a >= t[0] && b <= t[n - 1]) {
+            continue;
+        }
+        let c: Vec<f64> = (0..points)
+            .map(|k| interp(t, y, a + (b - a) * k as f64 / (points - 1) as f64))
+            .collect();
+        cycles.push(c);
+    }
+    if cycles.is_empty() {
+        return None;
+    }
+    let m = cycles.len() as f64;
+    let mut band = Band::default();
+    for k in 0..points {
+        let mean = cycles.iter().map(|c| c[k]).sum::<f64>() / m;
+        let var = cycles.iter().map(|c| (c[k] - mean).powi(2)).sum::<f64>() / m;
+        let sd = var.sqrt();
+        band.mean.push(mean);
+        band.lo.push(mean - sd);
+        band.hi.push(mean + sd);
+    }
+    Some(band)
+}
+
+/// The cycle positions (%) that [`cycle_band`] samples at for `points` points.
+#[must_use]
+pub fn cycle_pct(points: usize) -> Vec<f64> {
+    let d = points.saturating_sub(1).max(1) as f64;
+    (0..points).map(|k| 100.0 * k as f64 / d).collect()
+}
+
+/// Linear interpolation of `(t, y)` at `x` (`t` increasing, `x` inside it).
+fn interp(t: &[f64], y: &[f64], x: f64) -> f64 {
+    let j = t.partition_point(|&ti| ti <= x);
+    if j == 0 {
+        return y[0];
+    }
+    if j >= t.len() {
+        return y[t.len() - 1];
+    }
+    let (t0, t1) = (t[j - 1], t[j]);
+    let f = if t1 > t0 { (x - t0) / (t1 - t0) } else { 0.0 };
+    y[j - 1] + f * (y[j] - y[j - 1])
+}
+
+const WIDTH: f64 = 900.0;
+const PANEL_W: f64 = 230.0;
+const PANEL_H: f64 = 220.0;
+const LEFT: f64 = 70.0;
+const GAP: f64 = 65.0;
+const TOP: f64 = 60.0;
+const MODEL: &str = "#c0392b";
+const HUMAN: &str = "#555555";
+
+/// Renders hip, knee and ankle panels: the model's mean with its band (red), the human
+/// reference's mean (dashed) with its min–max band (grey). Either may be absent; a panel
+/// with neither says so.
+#[must_use]
+pub fn joint_angles_svg(
+    title: &str,
+    model: Option<&GaitCycle>,
+    reference: Option<&GaitCycle>,
+) -> String {
+    let height = TOP + PANEL_H + 70.0;
+    let mut svg = Svg::new(WIDTH, height);
+    svg.title(LEFT, 22.0, Anchor::Start, title);
+    legend(&mut svg, WIDTH - 330.0, 16.0, model.is_some(), reference.is_some());
+
+    type Pick = fn(&GaitCycle) -> &Band;
+    let joints: [(&str, &str, Pick); 3] = [
+        ("hip", "flexion (°)", |g| &g.hip),
+        ("knee", "flexion (°)", |g| &g.knee),
+        ("ankle", "dorsiflexion (°)", |g| &g.ankle),
+    ];
+    for (j, (name, y_title, pick)) in joints.iter().enumerate() {
+        let left = LEFT + j as f64 * (PANEL_W + GAP);
+        let bands: Vec<(&[f64], &Band)> = [model, reference]
+            .into_iter()
+            .flatten()
+            .map(|g| (g.pct.as_slice(), pick(g)))
+            .collect();
+        let y_ext = extent(
+            bands
+                .iter()
+                .flat_map(|(_, b)| b.lo.iter().chain(&b.hi).chain(&b.mean)),
+        )
+        .unwrap_or((-10.0, 10.0));
+        let pad = (y_ext.1 - y_ext.0).max(1.0) * 0.05;
+        let frame = Frame::new(
+            left,
+            TOP,
+            PANEL_W,
+            PANEL_H,
+            (0.0, 100.0),
+            (y_ext.0 - pad, y_ext.1 + pad),
+        );
+        frame.y_axis(&mut svg, &format!("{name} {y_title}"));
+        frame.x_axis(&mut svg, "gait cycle (%)", true);
+        svg.text(
+            left + PANEL_W / 2.0,
+            TOP - 8.0,
+            Anchor::Middle,
+            13.0,
+            &capitalise(name),
+        );
+        if let Some(r) = reference {
+            let b = pick(r);
+            svg.path(&frame.band(&r.pct, &b.lo, &b.hi), "none", 0.0, "#bbbbbb", 0.5);
+            let d = frame.polyline(&r.pct, &b.mean);
+            svg.raw(&format!(
+                "<path d=\"{d}\" stroke=\"{HUMAN}\" stroke-width=\"1.5\" fill=\"none\" stroke-dasharray=\"5 3\"/>\n"
+            ));
+        }
+        if let Some(m) = model {
+            let b = pick(m);
+            svg.path(&frame.band(&m.pct, &b.lo, &b.hi), "none", 0.0, MODEL, 0.25);
+            svg.path(&frame.polyline(&m.pct, &b.mean), MODEL, 2.0, "none", 1.0);
+        }
+        if model.is_none() && reference.is_none() {
+            svg.text(
+                left + PANEL_W / 2.0,
+                TOP + PANEL_H / 2.0,
+                Anchor::Middle,
+                12.0,
+                "no data",
+            );
+        }
+        frame.border(&mut svg);
+    }
+    svg.finish()
+}
+
+fn legend(svg: &mut Svg, x: f64, y: f64, model: bool, human: bool) {
+    let mut x = x;
+    if model {
+        // The band's colour as it shows at a quarter opacity on white.
+        svg.rect(x, y, 26.0, 10.0, "#efcdca", "none");
+        svg.line(x, y + 5.0, x + 26.0, y + 5.0, MODEL, 2.0);
+        svg.text(x + 32.0, y + 9.0, Anchor::Start, 11.0, "model mean ± SD");
+        x += 150.0;
+    }
+    if human {
+        svg.rect(x, y, 26.0, 10.0, "#dddddd", "none");
+        svg.raw(&format!(
+            "<path d=\"M{x0} {y0}h26\" stroke=\"{HUMAN}\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\"/>\n",
+            x0 = super::svg::num(x),
+            y0 = super::svg::num(y + 5.0)
+        ));
+        svg.text(x + 32.0, y + 9.0, Anchor::Start, 11.0, "human mean, range");
+    }
+}
+
+fn capitalise(s: &str) -> String {
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().chain(c).collect(),
+        None => String::new(),
+    }
+}

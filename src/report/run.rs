@@ -1,0 +1,235 @@
+//! The figures and page of `spinal run`: fig3a.svg (stick frames), fig3b.svg (joint angles
+//! against the human band), fig4.svg (sensor and CPG potentials), contacts.svg and
+//! report.html, every one written atomically.
+
+use super::gait::{cycle_band, cycle_pct, joint_angles_svg, parse_gait_reference, GaitCycle};
+use super::html::{report_html, Figure, ReportPage};
+use super::lines::{contact_forces_svg, Line};
+use super::potentials::{potentials_svg, PotentialPanel, Potentials, VoltageRow};
+use crate::cli::write_atomic;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// Joint angles of one leg (°, in the human reference's conventions: hip and knee flexion,
+/// ankle dorsiflexion positive), one value per sample time.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LegAngles<'a> {
+    /// Hip flexion (°).
+    pub hip: &'a [f64],
+    /// Knee flexion (°).
+    pub knee: &'a [f64],
+    /// Ankle dorsiflexion (°).
+    pub ankle: &'a [f64],
+}
+
+/// What a closed-loop run hands to the report: borrowed slices of its trace.
+#[derive(Clone, Debug, Default)]
+pub struct RunData<'a> {
+    /// Page title (e.g. the network file's name and the terrain).
+    pub title: &'a str,
+    /// Sample times (s) of the joint angles and contact forces.
+    pub t: &'a [f64],
+    /// The right leg's joint angles (the leg of Fig. 3b).
+    pub right: LegAngles<'a>,
+    /// Heel-strike times of the right leg (s): the gait cycles.
+    pub right_heel_strikes: &'a [f64],
+    /// Contact forces (N) at [`RunData::t`], one labelled line per sensor.
+    pub contacts: Vec<Line<'a>>,
+    /// Sample times (s) of the membrane potentials.
+    pub v_t: &'a [f64],
+    /// Fig. 4's panels: right sensors, left sensors, right RG and PF neurons.
+    pub potentials: Vec<PotentialPanel<'a>>,
+    /// Fig. 3a: the stick frames, an SVG document made by the body, if any.
+    pub stick_frames_svg: Option<&'a str>,
+    /// The walk as an animated SVG document made by the body, if any.
+    pub animation_svg: Option<&'a str>,
+    /// The human reference for Fig. 3b; `None` draws the model alone.
+    pub reference: Option<&'a GaitCycle>,
+}
+
+/// Writes fig3b.svg, fig4.svg, contacts.svg, fig3a.svg (when given) and report.html into `dir`.
+///
+/// Fig. 3b averages the right leg's angles over its whole gait cycles (mean ± SD). Fig. 4
+/// shows two gait cycles from the second-to-last complete pair of cycles (or the whole run
+/// when it has fewer than two cycles).
+///
+/// # Errors
+/// A file that cannot be written, naming its path.
+pub fn write_run_report(dir: &Path, run: &RunData<'_>, summary: &Value) -> Result<(), String> {
+    let points = 101;
+    let model = model_cycle(run, points);
+    let fig3b = joint_angles_svg(
+        "Joint angles over the gait cycle: model and human",
+        model.as_ref(),
+        run.reference,
+    );
+    write_atomic(&dir.join("fig3b.svg"), fig3b.as_bytes())?;
+
+    let (w0, w1) = fig4_window(run.right_heel_strikes, run.v_t);
+    let (i0, i1) = index_window(run.v_t, w0, w1);
+    let panels: Vec<PotentialPanel<'_>> = run
+        .potentials
+        .iter()
+        .map(|p| PotentialPanel {
+            title: p.title,
+            rows: p
+                .rows
+                .iter()
+                .map(|r| VoltageRow {
+                    name: r.name,
+                    v: &r.v[i0.min(r.v.len())..i1.min(r.v.len())],
+                    spikes: r.spikes,
+                })
+                .collect(),
+        })
+        .collect();
+    let fig4 = potentials_svg(&Potentials {
+        title: "Sensor and CPG neuron membrane potentials",
+        t: &run.v_t[i0..i1],
+        panels,
+        marks: &[],
+    });
+    write_atomic(&dir.join("fig4.svg"), fig4.as_bytes())?;
+
+    let contacts = contact_forces_svg(run.t, &run.contacts);
+    write_atomic(&dir.join("contacts.svg"), contacts.as_bytes())?;
+
+    if let Some(s) = run.stick_frames_svg {
+        write_atomic(&dir.join("fig3a.svg"), s.as_bytes())?;
+    }
+
+    let mut figures = Vec::new();
+    if let Some(s) = run.stick_frames_svg {
+        figures.push(Figure {
+            caption: "Fig. 3a: frames of the walk",
+            svg: s,
+        });
+    }
+    figures.push(Figure {
+        caption: "Fig. 3b: hip, knee and ankle angles over the gait cycle",
+        svg: &fig3b,
+    });
+    figures.push(Figure {
+        caption: "Fig. 4: sensor and CPG neuron membrane potentials",
+        svg: &fig4,
+    });
+    figures.push(Figure {
+        caption: "Ground contact forces",
+        svg: &contacts,
+    });
+    let html = report_html(&ReportPage {
+        title: run.title,
+        subtitle: "spinal run",
+        summary,
+        animation: run.animation_svg,
+        figures: &figures,
+    });
+    write_atomic(&dir.join("report.html"), html.as_bytes())
+}
+
+/// The right leg's mean cycle, when there is at least one whole cycle.
+fn model_cycle(run: &RunData<'_>, points: usize) -> Option<GaitCycle> {
+    let s = run.right_heel_strikes;
+    Some(GaitCycle {
+        pct: cycle_pct(points),
+        hip: cycle_band(run.t, run.right.hip, s, points)?,
+        knee: cycle_band(run.t, run.right.knee, s, points)?,
+        ankle: cycle_band(run.t, run.right.ankle, s, points)?,
+        vgrf: None,
+    })
+}
+
+/// Two whole gait cycles near the end of the run (steady walking), or the whole run.
+fn fig4_window(strikes: &[f64], t: &[f64]) -> (f64, f64) {
+    let (t0, t1) = match (t.first(), t.last()) {
+        (Some(&a), Some(&b)) => (a, b),
+        _ => return (0.0, 0.0),
+    };
+    let inside: Vec<f64> = strikes
+        .iter()
+        .copied()
+        .filter(|s| *s >= t0 && *s <= t1)
+        .collect();
+    if inside.len() >= 3 {
+        let k = inside.len() - 3;
+        (inside[k], inside[k + 2])
+    } else {
+        (t0, t1)
+    }
+}
+
+/// The index range of `t` (increasing) inside `[a, b]`.
+fn index_window(t: &[f64], a: f64, b: f64) -> (usize, usize) {
+    let i0 = t.partition_point(|&x| x < a);
+    let i1 = t.partition_point(|&x| x <= b).max(i0);
+    (i0, i1)
+}
+
+/// Where the normative gait table is looked for at run time: `$SPINAL_GAIT_REFERENCE`, then
+/// `shared/gait-reference/` beside the working directory and beside the source tree.
+#[must_use]
+pub fn gait_reference_candidates() -> Vec<PathBuf> {
+    const REL: &str = "gait-reference/scone_norm_gait_101pt.csv";
+    let mut out = Vec::new();
+    if let Some(p) = std::env::var_os("SPINAL_GAIT_REFERENCE") {
+        out.push(PathBuf::from(p));
+    }
+    out.push(Path::new("../shared").join(REL));
+    out.push(Path::new("shared").join(REL));
+    out.push(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared")).join(REL));
+    out
+}
+
+/// Reads the normative gait table from the first candidate that exists (see
+/// [`gait_reference_candidates`]). `Ok(None)` when there is none; an error when one exists
+/// but cannot be read or parsed.
+///
+/// # Errors
+/// The path and what is wrong with the file.
+pub fn load_gait_reference() -> Result<Option<GaitCycle>, String> {
+    for p in gait_reference_candidates() {
+        if p.is_file() {
+            let text = std::fs::read_to_string(&p)
+                .map_err(|e| format!("{}: cannot read: {e}", p.display()))?;
+            return parse_gait_reference(&text)
+                .map(Some)
+                .map_err(|e| format!("{}: {e}", p.display()));
+        }
+    }
+    Ok(None)
+}
+
+/// Poses for Fig. 3a: `n` frames evenly spread over the last whole gait cycle of `strikes`
+/// (heel-strike times, s), from one heel strike to just before the next, so each frame sits
+/// at `100 k / n` % of the cycle; when there is no whole cycle, `n` frames evenly spread over
+/// the run. `poses` must be in time order.
+#[must_use]
+pub fn cycle_frames(poses: &[spinal_body::Pose], strikes: &[f64], n: usize) -> Vec<spinal_body::Pose> {
+    if poses.is_empty() || n == 0 {
+        return Vec::new();
+    }
+    let (first, last) = (poses[0].time, poses[poses.len() - 1].time);
+    let whole: Vec<f64> = strikes
+        .iter()
+        .copied()
+        .filter(|s| *s >= first && *s <= last)
+        .collect();
+    let at = |t: f64| -> spinal_body::Pose {
+        let j = poses.partition_point(|p| p.time < t).min(poses.len() - 1);
+        // The nearer of the two neighbours.
+        if j > 0 && (t - poses[j - 1].time) < (poses[j].time - t) {
+            poses[j - 1]
+        } else {
+            poses[j]
+        }
+    };
+    match whole.len() {
+        0 | 1 => (0..n)
+            .map(|k| at(first + (last - first) * k as f64 / (n.max(2) - 1) as f64))
+            .collect(),
+        m => {
+            let (a, b) = (whole[m - 2], whole[m - 1]);
+            (0..n).map(|k| at(a + (b - a) * k as f64 / n as f64)).collect()
+        }
+    }
+}
