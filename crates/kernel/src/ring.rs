@@ -68,9 +68,9 @@ mod tests {
     fn an_increment_arrives_after_exactly_its_delay() {
         for d in 1..=4 {
             let mut r = Rings::new(4, 3);
-            // Pushed during step 0 (after step 0 consumed its slot): arrives in step d.
-            r.push(2, d, 1.5);
+            // Step 0 consumes its slot, then pushes: the increment arrives in step d.
             r.current_mut().fill(0.0);
+            r.push(2, d, 1.5);
             r.advance();
             for step in 1..=8 {
                 let expect = if step == d { 1.5 } else { 0.0 };

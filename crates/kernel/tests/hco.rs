@@ -47,18 +47,19 @@ fn run(k: &mut Kernel, seconds: f64) -> [Vec<f64>; 2] {
     out
 }
 
-/// Burst onsets: a spike of `me` whose previous spike in the merged train was the other's.
-fn onsets(trains: &[Vec<f64>; 2], me: usize) -> Vec<f64> {
-    let mut all: Vec<(f64, usize)> = trains
-        .iter()
-        .enumerate()
-        .flat_map(|(i, t)| t.iter().map(move |&x| (x, i)))
-        .collect();
-    all.sort_by(|a, b| a.0.total_cmp(&b.0));
-    all.windows(2)
-        .filter(|w| w[1].1 == me && w[0].1 != me)
-        .map(|w| w[1].0)
-        .collect()
+/// Burst onsets: spikes preceded by a silence of more than 100 ms in the same neuron's train
+/// (in a burst the interspike interval is ~13 ms; between bursts it is the other neuron's
+/// burst, ~0.4 s).
+fn onsets(train: &[f64]) -> Vec<f64> {
+    let mut prev = f64::NEG_INFINITY;
+    let mut out = Vec::new();
+    for &t in train {
+        if t - prev > 0.1 {
+            out.push(t);
+        }
+        prev = t;
+    }
+    out
 }
 
 #[test]
@@ -66,8 +67,8 @@ fn bursts_alternate_with_a_stable_period_and_without_depression_one_wins() {
     let mut k = Kernel::new(&hco_spec(true)).unwrap();
     let trains = run(&mut k, 10.0);
     // Skip the first second, as the reference measurement does.
-    let on: Vec<f64> = onsets(&trains, 0).into_iter().filter(|&t| t >= 1.0).collect();
-    let on_b: Vec<f64> = onsets(&trains, 1).into_iter().filter(|&t| t >= 1.0).collect();
+    let on: Vec<f64> = onsets(&trains[0]).into_iter().filter(|&t| t >= 1.0).collect();
+    let on_b: Vec<f64> = onsets(&trains[1]).into_iter().filter(|&t| t >= 1.0).collect();
     let periods: Vec<f64> = on.windows(2).map(|w| w[1] - w[0]).collect();
     assert!(periods.len() >= 4, "only {} cycles after 1 s", periods.len());
     let mean = periods.iter().sum::<f64>() / periods.len() as f64;

@@ -93,8 +93,9 @@ fn subthreshold_relaxation_and_graded_neuron() {
     for n in 1..=2000u32 {
         k.step().unwrap();
         let d = (-(n as f64) * dt * 50e-9 / 1e-9).exp();
-        assert!(rel(k.voltage(NeuronId(0)) + 50e-3, (-60e-3 + 50e-3) * d) < 1e-11);
-        assert!(rel(k.voltage(NeuronId(1)) - 40e-3, (-60e-3 - 40e-3) * d) < 1e-11);
+        // Absolute: 1e-15 V is ~150 ulp of the potentials, far below any model effect.
+        assert!((k.voltage(NeuronId(0)) - (-50e-3 + (-60e-3 + 50e-3) * d)).abs() < 1e-15);
+        assert!((k.voltage(NeuronId(1)) - (40e-3 + (-60e-3 - 40e-3) * d)).abs() < 1e-15);
         assert!(k.spikes().is_empty());
     }
 }
