@@ -12,7 +12,9 @@ use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{
     criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,
 };
-use spinal_kernel::bench_networks::{controller_network, random_network, random_network_conductance};
+use spinal_kernel::bench_networks::{
+    controller_network, random_network, random_network_conductance,
+};
 use spinal_kernel::{InputId, Kernel, NetworkSpec};
 use std::hint::black_box;
 use std::time::Duration;
@@ -101,7 +103,11 @@ fn random(c: &mut Criterion<CpuTime>) {
     g.sample_size(20);
     g.measurement_time(Duration::from_secs(8));
     for (name, n, make) in [
-        ("current", 10_000usize, random_network as fn(usize, usize, u64) -> NetworkSpec),
+        (
+            "current",
+            10_000usize,
+            random_network as fn(usize, usize, u64) -> NetworkSpec,
+        ),
         ("conductance", 10_000, random_network_conductance),
         ("current", 100_000, random_network),
     ] {

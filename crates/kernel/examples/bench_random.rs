@@ -48,7 +48,9 @@ fn parse() -> Result<Args, String> {
         }
     }
     if pos.len() != 4 {
-        return Err("usage: bench_random N K T SEED [--conductance] [--spikes FILE] [--spec FILE]".into());
+        return Err(
+            "usage: bench_random N K T SEED [--conductance] [--spikes FILE] [--spec FILE]".into(),
+        );
     }
     a.n = pos[0].parse().map_err(|e| format!("N: {e}"))?;
     a.k = pos[1].parse().map_err(|e| format!("K: {e}"))?;

@@ -14,7 +14,7 @@ use spinal_kernel::*;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dt = 1e-4; // s
-    // C = 10 nF, g_leak = 1 µS (τ_m = 10 ms), E_rest = V_reset = −60 mV, θ = −50 mV, 2 ms.
+                   // C = 10 nF, g_leak = 1 µS (τ_m = 10 ms), E_rest = V_reset = −60 mV, θ = −50 mV, 2 ms.
     let mut hc = NeuronSpec::lif(10e-9, 1e-6, -60e-3, -60e-3, -50e-3, 2e-3);
     hc.i_tonic = 15e-9;
     let mut a = hc.clone();
@@ -38,17 +38,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             volt_dep: None,
         }],
         spiking: vec![
-            SpikingSynSpec { pre: na, post: nb, class: inhibition, g_max: 1e-6, delay_steps: 0 },
-            SpikingSynSpec { pre: nb, post: na, class: inhibition, g_max: 1e-6, delay_steps: 0 },
+            SpikingSynSpec {
+                pre: na,
+                post: nb,
+                class: inhibition,
+                g_max: 1e-6,
+                delay_steps: 0,
+            },
+            SpikingSynSpec {
+                pre: nb,
+                post: na,
+                class: inhibition,
+                g_max: 1e-6,
+                delay_steps: 0,
+            },
             // The sensor acts 1 ms (10 steps) later.
-            SpikingSynSpec { pre: ns, post: na, class: inhibition, g_max: 0.5e-6, delay_steps: 10 },
+            SpikingSynSpec {
+                pre: ns,
+                post: na,
+                class: inhibition,
+                g_max: 0.5e-6,
+                delay_steps: 10,
+            },
         ],
         graded: vec![],
         electrical: vec![],
         // 0 N → ~0 nA, 200 N → 10 nA, saturating at 20 nA.
         inputs: vec![InputSpec {
             neuron: ns,
-            transfer: Transfer::Sigmoid { max: 20e-9, mid: 200.0, slope: 0.02 },
+            transfer: Transfer::Sigmoid {
+                max: 20e-9,
+                mid: 200.0,
+                slope: 0.02,
+            },
         }],
         outputs: vec![OutputSpec { neuron: na }, OutputSpec { neuron: nb }],
     };

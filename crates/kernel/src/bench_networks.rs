@@ -87,12 +87,7 @@ fn random_skeleton(n: usize, seed: u64) -> NetworkSpec {
     }
 }
 
-fn connect(
-    spec: &mut NetworkSpec,
-    k: usize,
-    seed: u64,
-    kind: impl Fn(u32) -> (SynClassId, f64),
-) {
+fn connect(spec: &mut NetworkSpec, k: usize, seed: u64, kind: impl Fn(u32) -> (SynClassId, f64)) {
     let n = spec.neurons.len();
     let mut rng = Rng::new(seed);
     // Skip the initial potentials, drawn first from the same stream.
@@ -271,8 +266,10 @@ mod tests {
         assert_eq!(r, random_network(200, 20, 3));
         let rc = random_network_conductance(200, 20, 3);
         assert_eq!(rc.spiking.len(), r.spiking.len());
-        assert!(r.spiking.iter().zip(&rc.spiking).all(|(a, b)| a.pre == b.pre
-            && a.post == b.post
-            && a.delay_steps == b.delay_steps));
+        assert!(r
+            .spiking
+            .iter()
+            .zip(&rc.spiking)
+            .all(|(a, b)| a.pre == b.pre && a.post == b.post && a.delay_steps == b.delay_steps));
     }
 }

@@ -341,11 +341,33 @@ impl Kernel {
         use std::mem::size_of_val as b;
         let p = &self.p;
         let params = [
-            &p.dt_over_c, &p.g_leak, &p.j_const, &p.d_leak, &p.e_rest, &p.v_reset, &p.v_peak,
-            &p.v_init, &p.theta0, &p.acc_rel, &p.acc_d, &p.noise_amp,
+            &p.dt_over_c,
+            &p.g_leak,
+            &p.j_const,
+            &p.d_leak,
+            &p.e_rest,
+            &p.v_reset,
+            &p.v_peak,
+            &p.v_init,
+            &p.theta0,
+            &p.acc_rel,
+            &p.acc_d,
+            &p.noise_amp,
         ];
-        let state = [&self.j_base, &self.v, &self.v_out, &self.theta, &self.ex_g, &self.ex_j, &self.pool];
-        params.iter().chain(state.iter()).map(|v| b(v.as_slice())).sum::<usize>()
+        let state = [
+            &self.j_base,
+            &self.v,
+            &self.v_out,
+            &self.theta,
+            &self.ex_g,
+            &self.ex_j,
+            &self.pool,
+        ];
+        params
+            .iter()
+            .chain(state.iter())
+            .map(|v| b(v.as_slice()))
+            .sum::<usize>()
             + b(p.ref_steps.as_slice())
             + b(p.flags.as_slice())
             + b(self.ref_cnt.as_slice())

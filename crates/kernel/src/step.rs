@@ -46,7 +46,8 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
         for c in 0..nk {
             let q = c * n + i;
             let g = k.pool[q];
-            let f = 1.0 + k.cls.vd_max[c] * ((v0 - k.cls.vd_th[c]) * k.cls.vd_inv[c]).clamp(0.0, 1.0);
+            let f =
+                1.0 + k.cls.vd_max[c] * ((v0 - k.cls.vd_th[c]) * k.cls.vd_inv[c]).clamp(0.0, 1.0);
             let ge = g * f;
             gt += ge * k.cls.cg[c];
             jt += ge * k.cls.cj[c];
@@ -121,7 +122,11 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
                 // Recovery since the last spike of `pre`, exact: x → 1 with τ_rec.
                 let x = 1.0 + (st.x[s] - 1.0) * (-elapsed * k.cls.stp_dt_over_tau[c]).exp();
                 let f = k.cls.stp_factor[c];
-                st.x[s] = if k.cls.stp_mult[c] { x * f } else { x + (f - 1.0) };
+                st.x[s] = if k.cls.stp_mult[c] {
+                    x * f
+                } else {
+                    x + (f - 1.0)
+                };
                 st.weight[s] * x.max(0.0)
             } else {
                 st.weight[s]

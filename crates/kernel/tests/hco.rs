@@ -67,13 +67,23 @@ fn bursts_alternate_with_a_stable_period_and_without_depression_one_wins() {
     let mut k = Kernel::new(&hco_spec(true)).unwrap();
     let trains = run(&mut k, 10.0);
     // Skip the first second, as the reference measurement does.
-    let on: Vec<f64> = onsets(&trains[0]).into_iter().filter(|&t| t >= 1.0).collect();
-    let on_b: Vec<f64> = onsets(&trains[1]).into_iter().filter(|&t| t >= 1.0).collect();
+    let on: Vec<f64> = onsets(&trains[0])
+        .into_iter()
+        .filter(|&t| t >= 1.0)
+        .collect();
+    let on_b: Vec<f64> = onsets(&trains[1])
+        .into_iter()
+        .filter(|&t| t >= 1.0)
+        .collect();
     let periods: Vec<f64> = on.windows(2).map(|w| w[1] - w[0]).collect();
-    assert!(periods.len() >= 4, "only {} cycles after 1 s", periods.len());
+    assert!(
+        periods.len() >= 4,
+        "only {} cycles after 1 s",
+        periods.len()
+    );
     let mean = periods.iter().sum::<f64>() / periods.len() as f64;
-    let sd = (periods.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / periods.len() as f64)
-        .sqrt();
+    let sd =
+        (periods.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / periods.len() as f64).sqrt();
     let cv = sd / mean;
     // Bursts, not spike-by-spike alternation: several spikes per burst.
     let spikes_after = trains[0].iter().filter(|&&t| t >= 1.0).count();

@@ -50,11 +50,19 @@ fn isi_matches_closed_form() {
                 let expect = v_inf + (v_reset - v_inf) * (-(free as f64) * dt / tau).exp();
                 worst_traj = worst_traj.max(rel(k.voltage(NeuronId(0)) - v_inf, expect - v_inf));
             } else {
-                assert_eq!(k.voltage(NeuronId(0)), v_reset, "held during refractoriness");
+                assert_eq!(
+                    k.voltage(NeuronId(0)),
+                    v_reset,
+                    "held during refractoriness"
+                );
             }
             v_prev = k.voltage(NeuronId(0));
         } else {
-            assert_eq!(k.voltage(NeuronId(0)), 0.03, "v_peak reported on the spike step");
+            assert_eq!(
+                k.voltage(NeuronId(0)),
+                0.03,
+                "v_peak reported on the spike step"
+            );
             spikes.push(n);
             let t_k = (n - 1) as f64 * dt;
             let t_c = t_k + tau * ((v_inf - v_prev) / (v_inf - v_th)).ln();

@@ -74,7 +74,11 @@ fn graded_synapse_matches_hand_computation() {
         let g = 30e-9 * frac;
         let expect = one_step_v(-60e-3, c, gl + g, gl * -60e-3 + g * -90e-3, dt);
         assert!(rel(k.voltage(NeuronId(1)), expect) < 1e-14, "v_pre {v_pre}");
-        assert_eq!(k.voltage(NeuronId(0)), v_pre, "the presynaptic side is unaffected");
+        assert_eq!(
+            k.voltage(NeuronId(0)),
+            v_pre,
+            "the presynaptic side is unaffected"
+        );
     }
 }
 
@@ -108,8 +112,16 @@ fn electrical_synapse_matches_hand_computation() {
         k.step().unwrap();
         let ea = one_step_v(va, c, gl + g_expect, gl * -60e-3 + g_expect * vb, dt);
         let eb = one_step_v(vb, c, gl + g_expect, gl * -60e-3 + g_expect * va, dt);
-        assert!(rel(k.voltage(NeuronId(0)), ea) < 1e-14, "a, j = {}", va - vb);
-        assert!(rel(k.voltage(NeuronId(1)), eb) < 1e-14, "b, j = {}", va - vb);
+        assert!(
+            rel(k.voltage(NeuronId(0)), ea) < 1e-14,
+            "a, j = {}",
+            va - vb
+        );
+        assert!(
+            rel(k.voltage(NeuronId(1)), eb) < 1e-14,
+            "b, j = {}",
+            va - vb
+        );
     }
 }
 
@@ -311,7 +323,9 @@ fn noise_is_deterministic_and_reset_repeats_the_run() {
     let mut s = net(1e-4);
     for noise in [
         Noise::UniformVoltage { width: 2e-3 },
-        Noise::WhiteCurrent { sigma: 1e-9 * 1e-3f64.sqrt() },
+        Noise::WhiteCurrent {
+            sigma: 1e-9 * 1e-3f64.sqrt(),
+        },
     ] {
         let mut n = NeuronSpec::lif(1e-9, 50e-9, -60e-3, -60e-3, -50e-3, 2e-3);
         n.i_tonic = 0.45e-9;
@@ -364,7 +378,11 @@ fn bad_specs_are_refused_with_the_place() {
     let cases: Vec<(Box<dyn Fn(&mut NetworkSpec)>, Entity, &str)> = vec![
         (Box::new(|s| s.dt = 0.0), Entity::Network, "dt"),
         (Box::new(|s| s.neurons[1].c = -1.0), Entity::Neuron(1), "c"),
-        (Box::new(|s| s.neurons[0].v_th = f64::NAN), Entity::Neuron(0), "v_th"),
+        (
+            Box::new(|s| s.neurons[0].v_th = f64::NAN),
+            Entity::Neuron(0),
+            "v_th",
+        ),
         (
             Box::new(|s| {
                 s.neurons[0].ahp = Some(Ahp {
@@ -376,11 +394,31 @@ fn bad_specs_are_refused_with_the_place() {
             Entity::Neuron(0),
             "ahp.tau",
         ),
-        (Box::new(|s| s.classes[0].tau = 0.0), Entity::Class(0), "tau"),
-        (Box::new(|s| s.spiking[0].post = NeuronId(2)), Entity::Spiking(0), "post"),
-        (Box::new(|s| s.spiking[0].class = SynClassId(1)), Entity::Spiking(0), "class"),
-        (Box::new(|s| s.spiking[0].g_max = -1e-9), Entity::Spiking(0), "g_max"),
-        (Box::new(|s| s.spiking[0].delay_steps = 70_000), Entity::Spiking(0), "delay_steps"),
+        (
+            Box::new(|s| s.classes[0].tau = 0.0),
+            Entity::Class(0),
+            "tau",
+        ),
+        (
+            Box::new(|s| s.spiking[0].post = NeuronId(2)),
+            Entity::Spiking(0),
+            "post",
+        ),
+        (
+            Box::new(|s| s.spiking[0].class = SynClassId(1)),
+            Entity::Spiking(0),
+            "class",
+        ),
+        (
+            Box::new(|s| s.spiking[0].g_max = -1e-9),
+            Entity::Spiking(0),
+            "g_max",
+        ),
+        (
+            Box::new(|s| s.spiking[0].delay_steps = 70_000),
+            Entity::Spiking(0),
+            "delay_steps",
+        ),
         (
             Box::new(|s| {
                 s.outputs.push(OutputSpec {

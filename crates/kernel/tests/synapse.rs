@@ -51,14 +51,20 @@ fn conductance_and_psp_time_course_with_exact_delay() {
         } else {
             g_max * (-(j as f64) * dt / tau).exp()
         };
-        assert!(rel(g_held, expect) < 1e-12, "step {n}: g {g_held:e} vs {expect:e}");
+        assert!(
+            rel(g_held, expect) < 1e-12,
+            "step {n}: g {g_held:e} vs {expect:e}"
+        );
         k.step().unwrap();
         // Independent exact update with g held over the step.
         let gt = gl + g_held;
         let v_inf = (gl * el + g_held * e_syn) / gt;
         v = v_inf + (v - v_inf) * (-gt * dt / c).exp();
         let got = k.voltage(NeuronId(1));
-        assert!(rel(got - el, v - el) < 1e-10 || (v == el && got == el), "step {n}");
+        assert!(
+            rel(got - el, v - el) < 1e-10 || (v == el && got == el),
+            "step {n}"
+        );
         if j < 0 {
             assert_eq!(got, el, "no effect before the delay has passed");
         }
@@ -90,7 +96,8 @@ fn current_psp_converges_to_the_continuous_solution_at_first_order() {
             k.step().unwrap();
             // The current flows from the end of step 1 (t0 = dt).
             let t = k.time() - dt;
-            let exact = w / gl * tau_s / (tau_m - tau_s) * ((-t / tau_m).exp() - (-t / tau_s).exp());
+            let exact =
+                w / gl * tau_s / (tau_m - tau_s) * ((-t / tau_m).exp() - (-t / tau_s).exp());
             worst = worst.max((k.voltage(NeuronId(1)) - el - exact).abs());
         }
         worst
@@ -99,7 +106,10 @@ fn current_psp_converges_to_the_continuous_solution_at_first_order() {
     let e2 = max_err(1e-4);
     let e3 = max_err(0.5e-4);
     let (r1, r2) = (e1 / e2, e2 / e3);
-    assert!((1.9..2.1).contains(&r1) && (1.9..2.1).contains(&r2), "ratios {r1} {r2}");
+    assert!(
+        (1.9..2.1).contains(&r1) && (1.9..2.1).contains(&r2),
+        "ratios {r1} {r2}"
+    );
     // And it is small: peak PSP ≈ 0.24 mV, error at dt = 0.1 ms ≈ 1 %.
     assert!(e2 < 5e-6, "error {e2:e}");
 }
@@ -119,7 +129,8 @@ fn stp_transmission_follows_the_closed_form() {
         let dt = 1e-4;
         let (tau_rec, g_max, tau_syn) = (0.1, 10e-9, 1e-3);
         // Pre fires regularly: LIF with T_free = 79.5 steps → grid ISI 20 + 80 = 100 steps.
-        let (c, g, el, th, tref): (f64, f64, f64, f64, f64) = (200e-12, 10e-9, -70e-3, -50e-3, 2e-3);
+        let (c, g, el, th, tref): (f64, f64, f64, f64, f64) =
+            (200e-12, 10e-9, -70e-3, -50e-3, 2e-3);
         let q = ((79.5 * dt) / (c / g)).exp();
         let v_inf = (q * th - el) / (q - 1.0);
         let mut pre = NeuronSpec::lif(c, g, el, el, th, tref);
@@ -176,7 +187,10 @@ fn stp_transmission_follows_the_closed_form() {
                         }
                     }
                 };
-                assert!(rel(a, expect) < 1e-9, "{mode:?} f {f} spike {i}: {a} vs {expect}");
+                assert!(
+                    rel(a, expect) < 1e-9,
+                    "{mode:?} f {f} spike {i}: {a} vs {expect}"
+                );
             }
         }
     }
@@ -211,6 +225,9 @@ fn pooling_and_mixed_delays() {
         if n == 13 {
             expect += 4e-9;
         }
-        assert!(rel(k.conductance(NeuronId(2), SynClassId(0)), expect) < 1e-12, "step {n}");
+        assert!(
+            rel(k.conductance(NeuronId(2), SynClassId(0)), expect) < 1e-12,
+            "step {n}"
+        );
     }
 }
