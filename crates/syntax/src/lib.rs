@@ -1,7 +1,23 @@
 //! The front end of `spinal`: source files, diagnostics, units, the `.snn` grammar,
 //! its AST, the parser and the canonical printer. Only this crate knows pest.
+//!
+//! | stage | entry point | result |
+//! |---|---|---|
+//! | text → tree | [`parse`] | [`ast::Ast`] with a [`source::Span`] on every node |
+//! | file + includes → trees | [`load`] | [`LoadedProgram`] |
+//! | tree → text | [`print`] | canonical `.snn` text |
+//! | diagnostics → text | [`diag::render`] | `FILE:LINE:COL: error[E0xx]: message` + excerpt |
 
 pub mod ast;
 pub mod diag;
+mod erase;
+mod load;
+mod parse;
+mod print;
 pub mod source;
 pub mod units;
+
+pub use erase::{same_modulo_spans, strip_spans, EraseSpans};
+pub use load::{load, load_source, LoadedFile, LoadedProgram, MAX_FILES, MAX_INCLUDE_DEPTH};
+pub use parse::{parse, MAX_INPUT_BYTES, MAX_NESTING};
+pub use print::{path as print_path, print, value as print_value, WIDTH};

@@ -1,69 +1,107 @@
-//! The one renderer: `FILE:LINE:COL: error[E0xx]: message`, then a source excerpt.
+//! The one renderer: a first line `FILE:LINE:COL: error[E0xx]: message` (what editors and
+//! scripts match on), then a source excerpt drawn by `annotate-snippets` (the excerpt
+//! renderer Ruff and rustc use), then notes and help.
 
-use super::{Diagnostic, Severity};
-use crate::source::SourceMap;
+use super::{Diagnostic, Label, Severity};
+use crate::source::{SourceMap, Span};
+use annotate_snippets::{AnnotationKind, Group, Level, Renderer, Snippet};
 use std::fmt::Write as _;
 
 /// Renders one diagnostic as plain text (no colour), ending in a newline.
 #[must_use]
 pub fn render(d: &Diagnostic, sources: &SourceMap) -> String {
-    let sev = match d.severity {
-        Severity::Error => "error",
-        Severity::Warning => "warning",
+    let (sev, level) = match d.severity {
+        Severity::Error => ("error", Level::ERROR),
+        Severity::Warning => ("warning", Level::WARNING),
     };
     let mut out = String::new();
-    match d.primary_span() {
-        Some(span) if (span.file.0 as usize) < sources.len() => {
-            let file = sources.file(span.file);
-            let (line, col) = file.line_col(span.start);
-            let _ = writeln!(
-                out,
-                "{}:{line}:{col}: {sev}[{}]: {}",
-                file.name,
-                d.code.as_str(),
-                d.message
-            );
-            for label in &d.labels {
-                if (label.span.file.0 as usize) >= sources.len() {
-                    continue;
-                }
-                let f = sources.file(label.span.file);
-                let (l, c) = f.line_col(label.span.start);
-                let text = f.line_text(l);
-                let (l_end, c_end) = f.line_col(label.span.end);
-                let width = if l_end == l {
-                    (c_end.saturating_sub(c)).max(1)
-                } else {
-                    1
-                };
-                let gutter = l.to_string().len();
-                let mark = if label.primary { '^' } else { '-' };
-                if !label.primary {
-                    let _ = writeln!(out, "{:gutter$}--> {}:{l}:{c}", "", f.name);
-                }
-                let _ = writeln!(out, "{:gutter$} |", "");
-                let _ = writeln!(out, "{l} | {text}");
-                let pad: String = text
-                    .chars()
-                    .take(c as usize - 1)
-                    .map(|ch| if ch == '\t' { '\t' } else { ' ' })
-                    .collect();
-                let marks: String = std::iter::repeat_n(mark, width as usize).collect();
-                let sep = if label.message.is_empty() { "" } else { " " };
-                let _ = writeln!(out, "{:gutter$} | {pad}{marks}{sep}{}", "", label.message);
-            }
+    let placed = d
+        .primary_span()
+        .filter(|s| (s.file.0 as usize) < sources.len());
+    let Some(primary) = placed else {
+        let _ = writeln!(out, "{sev}[{}]: {}", d.code.as_str(), d.message);
+        for note in &d.notes {
+            let _ = writeln!(out, "  = note: {note}");
         }
-        _ => {
-            let _ = writeln!(out, "{sev}[{}]: {}", d.code.as_str(), d.message);
+        if let Some(help) = &d.help {
+            let _ = writeln!(out, "  = help: {help}");
         }
+        return out;
+    };
+    let file = sources.file(primary.file);
+    let (line, col) = file.line_col(primary.start);
+    let _ = writeln!(
+        out,
+        "{}:{line}:{col}: {sev}[{}]: {}",
+        file.name,
+        d.code.as_str(),
+        d.message
+    );
+
+    // One snippet per file, the primary file first.
+    let mut files = vec![primary.file];
+    for l in &d.labels {
+        if (l.span.file.0 as usize) < sources.len() && !files.contains(&l.span.file) {
+            files.push(l.span.file);
+        }
+    }
+    let mut group = Group::with_level(level);
+    for f in files {
+        let src = sources.file(f);
+        let annotations = d
+            .labels
+            .iter()
+            .filter(|l| l.span.file == f)
+            .map(|l| annotation(l, &src.text));
+        group = group.element(
+            Snippet::source(src.text.as_str())
+                .path(src.name.as_str())
+                .fold(true)
+                .annotations(annotations),
+        );
     }
     for note in &d.notes {
-        let _ = writeln!(out, "  = note: {note}");
+        group = group.element(Level::NOTE.message(note.as_str()));
     }
     if let Some(help) = &d.help {
-        let _ = writeln!(out, "  = help: {help}");
+        group = group.element(Level::HELP.message(help.as_str()));
+    }
+    let excerpt = Renderer::plain().render(&[group]);
+    out.push_str(&excerpt);
+    if !out.ends_with('\n') {
+        out.push('\n');
     }
     out
+}
+
+/// A label as an annotation, with its range clamped into the text and onto character
+/// boundaries (spans from other stages are trusted, but never to the point of panicking).
+fn annotation<'a>(l: &'a Label, text: &str) -> annotate_snippets::Annotation<'a> {
+    let kind = if l.primary {
+        AnnotationKind::Primary
+    } else {
+        AnnotationKind::Context
+    };
+    let range = clamp(l.span, text);
+    let a = kind.span(range);
+    if l.message.is_empty() {
+        a
+    } else {
+        a.label(l.message.as_str())
+    }
+}
+
+fn clamp(span: Span, text: &str) -> std::ops::Range<usize> {
+    let floor = |mut i: usize| {
+        i = i.min(text.len());
+        while !text.is_char_boundary(i) {
+            i -= 1;
+        }
+        i
+    };
+    let start = floor(span.start as usize);
+    let end = floor(span.end as usize).max(start);
+    start..end
 }
 
 /// Renders many diagnostics, separated by blank lines.
