@@ -1,6 +1,9 @@
 //! Import speed: a ~200 KB `.aproj` (AnimatLab's Stretch Reflex tutorial, 193 KB) from text
 //! to printed `.snn` source. Target: ≤ 20 ms.
 
+// criterion's macros generate undocumented public functions.
+#![allow(missing_docs)]
+
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};

@@ -153,10 +153,11 @@ pub(crate) fn emit(model: &Model, file: &str, report: &mut ImportReport) -> Ast 
         };
         let set_name = names.unique(set_name, "cell");
         let common = common_params(&group);
+        let common_printed = parse_safe(common.clone(), &common);
         let mut it = item(ItemKind::Params(ParamsDecl {
             name: ident(&set_name),
             base: ident(base),
-            params: common.clone(),
+            params: common_printed,
         }));
         it.trivia.leading = vec![
             String::new(),
@@ -184,6 +185,15 @@ pub(crate) fn emit(model: &Model, file: &str, report: &mut ImportReport) -> Ast 
             })
             .cloned()
             .collect();
+        let mut overrides = overrides;
+        if overrides.is_empty() {
+            // Always a `{ … }` block: the grammar lets a blockless declaration swallow the
+            // comment after it, and the ID comment must survive a round trip.
+            if let Some(i) = params.iter().find(|p| p.name.name == "I") {
+                overrides.push(i.clone());
+            }
+        }
+        let overrides = parse_safe(overrides, params);
         let mut it = item(ItemKind::Neuron(NeuronDecl {
             name: ident(name),
             index: None,
@@ -393,7 +403,9 @@ fn param(name: &str, value: Value) -> Param {
 /// A quantity given in SI, written in `unit`. The units used here are constants the
 /// language knows (a unit test checks each).
 fn quantity(si: f64, unit: &str) -> Value {
-    let kind = match QuantityLit::from_si(si, unit) {
+    // `from_si` rounds the written number; rebuilding from that number gives the SI value
+    // the parser computes from the text, so the tree equals its own round trip.
+    let kind = match QuantityLit::from_si(si, unit).and_then(|q| QuantityLit::new(q.number.value, unit)) {
         Ok(q) => ValueKind::Quantity(q),
         Err(_) => ValueKind::Number(NumberLit::new(si)),
     };
@@ -452,6 +464,54 @@ fn neuron_params(n: &Neuron, m: &IfModule, spiking: bool, extra_current: f64) ->
         param("h_init", number(if at_bottom { 0.0208 } else { 0.0 })),
     ]);
     p
+}
+
+/// Whether a parameter's value is a bare number.
+fn is_bare_number(p: &Param) -> bool {
+    matches!(p.value.kind, ValueKind::Number(_))
+}
+
+/// Orders a parameter list so that a bare number is never followed by a parameter whose
+/// name has an underscore: the grammar would read `0.3  g_ahp = …` as `0.3 g` (a unit)
+/// followed by `_ahp`. Bare numbers go last, separated by parameters with plain names
+/// (`C`, `I`, `reset`), taken from the list or, when absent, from `full` (then they repeat
+/// the value the neuron has anyway).
+fn parse_safe(params: Vec<Param>, full: &[Param]) -> Vec<Param> {
+    let plain = |p: &Param| p.name.name.chars().all(|c| c.is_ascii_alphabetic());
+    let (nums, mut others): (Vec<Param>, Vec<Param>) =
+        params.into_iter().partition(is_bare_number);
+    if nums.is_empty() {
+        return others;
+    }
+    let mut fillers: Vec<Param> = Vec::new();
+    let needed = nums.len() - 1;
+    // Plain-named parameters already in the list are moved between the numbers first.
+    while fillers.len() < needed {
+        let Some(i) = others.iter().rposition(|p| plain(p)) else {
+            break;
+        };
+        fillers.push(others.remove(i));
+    }
+    for p in full.iter().filter(|p| plain(p) && !is_bare_number(p)) {
+        if fillers.len() >= needed {
+            break;
+        }
+        if !fillers.iter().any(|f| f.name.name == p.name.name) {
+            fillers.push(p.clone());
+        }
+    }
+    let mut out = others;
+    let mut fillers = fillers.into_iter();
+    let count = nums.len();
+    for (i, n) in nums.into_iter().enumerate() {
+        out.push(n);
+        if i + 1 < count {
+            if let Some(f) = fillers.next() {
+                out.push(f);
+            }
+        }
+    }
+    out
 }
 
 /// For each parameter, the value most neurons of the group have (ties: the first such
@@ -551,30 +611,22 @@ fn connection_params(
     t: &crate::model::SynapseType,
     post: &Neuron,
 ) -> (ArrowKind, Vec<Param>) {
+    // Every connection states its conductance (so each has a `{ … }` block, which also keeps
+    // the ID comment after it through a round trip).
     let size = post.size;
-    let differs = |a: &Value, b: f64, unit: &str| {
-        spinal_syntax::print_value(a) != spinal_syntax::print_value(&quantity(b, unit))
-    };
     match &t.kind {
         SynapseKind::Spiking(s) => {
-            let mut p = Vec::new();
-            let g = c.g * size;
-            if differs(&quantity(s.syn_amp, "uS"), g, "uS") {
-                p.push(param("g_max", quantity(g, "uS")));
-            }
+            let mut p = vec![param("g_max", quantity(c.g * size, "uS"))];
             if c.delay > 0.0 {
                 p.push(param("delay", quantity(c.delay, "ms")));
             }
             (arrow_for(s.e_syn, post), p)
         }
-        SynapseKind::Graded(g) => {
-            let mut p = Vec::new();
-            if size != 1.0 {
-                p.push(param("g_max", quantity(g.syn_amp * size, "uS")));
-            }
-            (arrow_for(g.e_syn, post), p)
-        }
-        SynapseKind::Electrical(_) => (ArrowKind::Electrical, Vec::new()),
+        SynapseKind::Graded(g) => (
+            arrow_for(g.e_syn, post),
+            vec![param("g_max", quantity(g.syn_amp * size, "uS"))],
+        ),
+        SynapseKind::Electrical(e) => (ArrowKind::Electrical, vec![param("g", quantity(e.low, "uS"))]),
     }
 }
 

@@ -230,7 +230,8 @@ pub(crate) fn neuron(
         g_ca: fmt.q(n, "GMaxCa", "MaxCaConductance", US)?,
         ca_act,
         ca_deact,
-        burst_init_at_bottom: fmt.flag(n, "BurstInitAtBottom", "InitAtBottom")?,
+        // Older projects do not write it; the engine's default is true.
+        burst_init_at_bottom: xml::flag_or(n, fmt.pick("BurstInitAtBottom", "InitAtBottom"), true)?,
         ion_channels,
         name,
         element: element(n),

@@ -21,6 +21,7 @@ pub(crate) fn parse(text: &str, max_bytes: usize, max_depth: usize) -> Result<Do
             ),
         ));
     }
+    prescan_depth(text, max_depth)?;
     let options = ParsingOptions {
         allow_dtd: false,
         ..ParsingOptions::default()
@@ -46,6 +47,73 @@ pub(crate) fn parse(text: &str, max_bytes: usize, max_depth: usize) -> Result<Do
     })?;
     check_depth(&doc, max_depth)?;
     Ok(doc)
+}
+
+/// Fails when start tags nest deeper than `max_depth`, scanning the text before the parser
+/// sees it (the parser recurses per level, so very deep input must not reach it). Comments,
+/// CDATA sections, processing instructions and declarations are skipped; quoted attribute
+/// values may hold `>`. The count can only err high on malformed input, which the parser
+/// rejects anyway.
+fn prescan_depth(text: &str, max_depth: usize) -> Result<(), ImportError> {
+    let b = text.as_bytes();
+    let mut depth = 0usize;
+    let mut i = 0;
+    let skip_to = |from: usize, end: &[u8]| -> usize {
+        b[from..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(b.len(), |p| from + p + end.len())
+    };
+    while let Some(off) = b[i..].iter().position(|&c| c == b'<') {
+        let at = i + off;
+        let rest = &b[at..];
+        if rest.starts_with(b"<!--") {
+            i = skip_to(at + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = skip_to(at + 9, b"]]>");
+        } else if rest.starts_with(b"<?") {
+            i = skip_to(at + 2, b"?>");
+        } else if rest.starts_with(b"<!") {
+            i = skip_to(at + 2, b">");
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            i = skip_to(at + 2, b">");
+        } else {
+            // A start tag: find its end outside quotes; `/>` closes it at once.
+            let mut j = at + 1;
+            let mut quote: Option<u8> = None;
+            while j < b.len() {
+                match (quote, b[j]) {
+                    (None, b'"' | b'\'') => quote = Some(b[j]),
+                    (Some(q), c) if c == q => quote = None,
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                j += 1;
+            }
+            let self_closing = j > at + 1 && b.get(j - 1) == Some(&b'/');
+            if !self_closing {
+                depth += 1;
+                if depth > max_depth {
+                    let line = text[..at].matches('\n').count() as u32 + 1;
+                    let col = text[..at].rfind('\n').map_or(at, |n| at - n - 1) as u32 + 1;
+                    let mut e = ImportError::new(
+                        ErrorKind::Limit,
+                        format!("elements nest deeper than {max_depth} levels"),
+                    );
+                    e.line = line;
+                    e.column = col;
+                    e.offset = at;
+                    return Err(e);
+                }
+            }
+            i = j + 1;
+        }
+        if i >= b.len() {
+            break;
+        }
+    }
+    Ok(())
 }
 
 /// Fails when elements nest deeper than `max_depth`. Nodes come in document order, so a

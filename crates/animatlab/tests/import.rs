@@ -47,10 +47,15 @@ fn round_trip(name: &str, imp: &Imported) -> spinal_net::CheckedNetwork {
     let file = sources.add(format!("{name}.snn"), imp.text.clone());
     let ast = spinal_syntax::parse(file, &imp.text)
         .unwrap_or_else(|d| panic!("{name}: printed text does not parse: {d:?}\n{}", imp.text));
-    assert!(
-        spinal_syntax::same_modulo_spans(&ast, &imp.ast),
-        "{name}: parse(print(ast)) differs from the AST"
-    );
+    if !spinal_syntax::same_modulo_spans(&ast, &imp.ast) {
+        let (a, b) = (spinal_syntax::strip_spans(&ast), spinal_syntax::strip_spans(&imp.ast));
+        let first = a.items.iter().zip(&b.items).find(|(x, y)| x != y);
+        panic!(
+            "{name}: parse(print(ast)) differs from the AST ({} vs {} items); first difference:\n{first:#?}",
+            a.items.len(),
+            b.items.len()
+        );
+    }
     assert_eq!(spinal_syntax::print(&ast), imp.text, "{name}: printing is not stable");
     let (net, diags) = spinal_net::lower_asts(&[&ast], &sources);
     assert!(
