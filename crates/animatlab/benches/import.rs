@@ -10,13 +10,19 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use spinal_animatlab::{import, read_model, ImportOptions};
 
 fn load() -> (String, String) {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/animatlab-samples");
+    let dir = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/animatlab-samples"
+    );
     let name = "AnimatLabPublicSource_StretchReflex.aproj";
     match std::fs::read_to_string(format!("{dir}/{name}")) {
         Ok(t) => (name.to_string(), t),
         Err(_) => {
             println!("{dir}/{name} is not present; benchmarking the small fixture instead");
-            let f = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/animatlab/minimal.aproj");
+            let f = concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../tests/fixtures/animatlab/minimal.aproj"
+            );
             (
                 "minimal.aproj".to_string(),
                 std::fs::read_to_string(f).unwrap_or_default(),

@@ -43,7 +43,11 @@ struct Diagram<'a, 'i> {
 }
 
 /// Reads the neural content of an `.aproj` document.
-pub(crate) fn read(doc: &Document<'_>, fallback_name: &str, report: &mut ImportReport) -> Result<Model, ImportError> {
+pub(crate) fn read(
+    doc: &Document<'_>,
+    fallback_name: &str,
+    report: &mut ImportReport,
+) -> Result<Model, ImportError> {
     let root = doc.root_element();
     let version_node = xml::req(root, "Version")?;
     let version = xml::number(version_node)?;
@@ -65,7 +69,9 @@ pub(crate) fn read(doc: &Document<'_>, fallback_name: &str, report: &mut ImportR
         report,
     );
     let sim = xml::req(root, "Simulation")?;
-    asm.model.sim_end = xml::child(sim, "SimEndTime").map(xml::scaled_value).transpose()?;
+    asm.model.sim_end = xml::child(sim, "SimEndTime")
+        .map(xml::scaled_value)
+        .transpose()?;
     let env = xml::req(sim, "Environment")?;
     asm.parts = crate::body::collect(env, asm.report)?;
 
@@ -207,8 +213,7 @@ fn walk<'a, 'i>(
                             Role::BodyProxy
                         }
                         Some(
-                            "PhysicalToNodeAdapter" | "NodeToPhysicalAdapter"
-                            | "NodeToNodeAdapter",
+                            "PhysicalToNodeAdapter" | "NodeToPhysicalAdapter" | "NodeToNodeAdapter",
                         ) => Role::Adapter,
                         Some("Text") => Role::Other,
                         _ => {
@@ -318,7 +323,11 @@ fn resolve<'a, 'i>(
     ))
 }
 
-fn read_synapse(l: Node<'_, '_>, asm: &mut Assembly<'_>, d: &Diagram<'_, '_>) -> Result<(), ImportError> {
+fn read_synapse(
+    l: Node<'_, '_>,
+    asm: &mut Assembly<'_>,
+    d: &Diagram<'_, '_>,
+) -> Result<(), ImportError> {
     let o = xml::req(l, "OriginID")?;
     let t = xml::req(l, "DestinationID")?;
     let ty = xml::req(l, "SynapticTypeID")?;
@@ -348,7 +357,11 @@ fn read_synapse(l: Node<'_, '_>, asm: &mut Assembly<'_>, d: &Diagram<'_, '_>) ->
     asm.add_connection(c, None, o, t, ty)
 }
 
-fn read_adapter(a: Node<'_, '_>, asm: &mut Assembly<'_>, d: &Diagram<'_, '_>) -> Result<(), ImportError> {
+fn read_adapter(
+    a: Node<'_, '_>,
+    asm: &mut Assembly<'_>,
+    d: &Diagram<'_, '_>,
+) -> Result<(), ImportError> {
     let class = xml::opt_text(a, "ClassName").unwrap_or("");
     let kind = class.rsplit('.').next().unwrap_or(class);
     let name = xml::opt_text(a, "Text").unwrap_or("").to_string();
@@ -371,8 +384,13 @@ fn read_adapter(a: Node<'_, '_>, asm: &mut Assembly<'_>, d: &Diagram<'_, '_>) ->
         .filter(|s| !s.is_empty())
         .map(str::to_string);
     let lost = |asm: &mut Assembly<'_>, why: String| {
-        asm.report
-            .push(Disposition::Lost, ItemKind::Adapter, name.clone(), element(a), why);
+        asm.report.push(
+            Disposition::Lost,
+            ItemKind::Adapter,
+            name.clone(),
+            element(a),
+            why,
+        );
     };
     let dir = match kind {
         "PhysicalToNodeAdapter" => {
@@ -384,7 +402,10 @@ fn read_adapter(a: Node<'_, '_>, asm: &mut Assembly<'_>, d: &Diagram<'_, '_>) ->
                     neuron: dest,
                 },
                 Role::FrNeuron => {
-                    lost(asm, format!("{data_type} sensor into a firing-rate neuron; not imported"));
+                    lost(
+                        asm,
+                        format!("{data_type} sensor into a firing-rate neuron; not imported"),
+                    );
                     return Ok(());
                 }
                 _ => return Err(not_a(t_node, t, "neuron")),
@@ -400,7 +421,10 @@ fn read_adapter(a: Node<'_, '_>, asm: &mut Assembly<'_>, d: &Diagram<'_, '_>) ->
                     target_data_type,
                 },
                 Role::FrNeuron => {
-                    lost(asm, format!("{data_type} output of a firing-rate neuron; not imported"));
+                    lost(
+                        asm,
+                        format!("{data_type} output of a firing-rate neuron; not imported"),
+                    );
                     return Ok(());
                 }
                 _ => return Err(not_a(o_node, o, "neuron")),
@@ -424,7 +448,12 @@ fn read_adapter(a: Node<'_, '_>, asm: &mut Assembly<'_>, d: &Diagram<'_, '_>) ->
 }
 
 /// The body part a proxy node stands for.
-fn body_part(role: Role, node: Node<'_, '_>, at: Node<'_, '_>, asm: &Assembly<'_>) -> Result<String, ImportError> {
+fn body_part(
+    role: Role,
+    node: Node<'_, '_>,
+    at: Node<'_, '_>,
+    asm: &Assembly<'_>,
+) -> Result<String, ImportError> {
     if role != Role::BodyProxy {
         return Err(not_a(node, at, "body part"));
     }
@@ -445,7 +474,11 @@ fn not_a(node: Node<'_, '_>, at: Node<'_, '_>, what: &str) -> ImportError {
     )
 }
 
-fn read_stimulus(s: Node<'_, '_>, asm: &mut Assembly<'_>, d: &Diagram<'_, '_>) -> Result<(), ImportError> {
+fn read_stimulus(
+    s: Node<'_, '_>,
+    asm: &mut Assembly<'_>,
+    d: &Diagram<'_, '_>,
+) -> Result<(), ImportError> {
     let name = xml::opt_text(s, "Name").unwrap_or("").to_string();
     let class = xml::opt_text(s, "ClassName").unwrap_or("");
     let kind = class.rsplit('.').next().unwrap_or(class);
@@ -472,5 +505,14 @@ fn read_stimulus(s: Node<'_, '_>, asm: &mut Assembly<'_>, d: &Diagram<'_, '_>) -
         end: xml::scaled(s, "EndTime")?,
     };
     let current = xml::scaled(s, "CurrentOn")?;
-    asm.add_tonic_stimulus(s, target_node, id(s, "ID")?, name, enabled, target, window, current)
+    asm.add_tonic_stimulus(
+        s,
+        target_node,
+        id(s, "ID")?,
+        name,
+        enabled,
+        target,
+        window,
+        current,
+    )
 }

@@ -2,19 +2,25 @@
 
 use roxmltree::{Document, Node};
 
+use crate::assemble::{Assembly, StimulusWindow};
 use crate::error::{ErrorKind, ImportError};
 use crate::model::{Adapter, AdapterDir, Connection, Format, Model, SynapseType};
 use crate::read::{self, element, id, Fmt, MS, US};
 use crate::report::{Disposition, ImportReport, ItemKind};
 use crate::xml;
-use crate::assemble::{Assembly, StimulusWindow};
 
 /// Reads the neural content of an `.asim` document.
-pub(crate) fn read(doc: &Document<'_>, name: &str, report: &mut ImportReport) -> Result<Model, ImportError> {
+pub(crate) fn read(
+    doc: &Document<'_>,
+    name: &str,
+    report: &mut ImportReport,
+) -> Result<Model, ImportError> {
     let root = doc.root_element();
     let env = xml::req(root, "Environment")?;
     let mut asm = Assembly::new(name, Format::Asim, report);
-    asm.model.sim_end = xml::child(root, "SimEndTime").map(xml::number).transpose()?;
+    asm.model.sim_end = xml::child(root, "SimEndTime")
+        .map(xml::number)
+        .transpose()?;
     asm.parts = crate::body::collect(env, asm.report)?;
 
     let mut connexions: Vec<Node<'_, '_>> = Vec::new();
@@ -170,7 +176,13 @@ fn read_connexion(cx: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), Import
         element: element(cx),
     };
     let at = |name: &str| xml::child(cx, name).unwrap_or(cx);
-    asm.add_connection(c, Some(declared), at("SourceID"), at("TargetID"), at("SynapseTypeID"))
+    asm.add_connection(
+        c,
+        Some(declared),
+        at("SourceID"),
+        at("TargetID"),
+        at("SynapseTypeID"),
+    )
 }
 
 fn read_adapter(a: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportError> {
@@ -250,5 +262,14 @@ fn read_stimulus(s: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportEr
     };
     let current = xml::num(s, "CurrentOn")?;
     let target_node = xml::child(s, "TargetNodeID").unwrap_or(s);
-    asm.add_tonic_stimulus(s, target_node, id(s, "ID")?, name, enabled, target, window, current)
+    asm.add_tonic_stimulus(
+        s,
+        target_node,
+        id(s, "ID")?,
+        name,
+        enabled,
+        target,
+        window,
+        current,
+    )
 }

@@ -60,8 +60,16 @@ impl<'r> Assembly<'r> {
         }
     }
 
-    pub(crate) fn add_type(&mut self, t: SynapseType, node: Node<'_, '_>) -> Result<(), ImportError> {
-        if self.types.insert(t.id.clone(), t.kind.type_number()).is_some() {
+    pub(crate) fn add_type(
+        &mut self,
+        t: SynapseType,
+        node: Node<'_, '_>,
+    ) -> Result<(), ImportError> {
+        if self
+            .types
+            .insert(t.id.clone(), t.kind.type_number())
+            .is_some()
+        {
             return Err(duplicate(&t.id, node));
         }
         self.model.synapse_types.push(t);
@@ -188,8 +196,13 @@ impl<'r> Assembly<'r> {
         if !self.neurons.contains(&target) {
             if let Some(n) = self.fr_neurons.get(&target) {
                 let why = format!("current into firing-rate neuron `{n}`; not imported");
-                let d = if enabled { Disposition::Lost } else { Disposition::Ignored };
-                self.report.push(d, ItemKind::Stimulus, name, element(node), why);
+                let d = if enabled {
+                    Disposition::Lost
+                } else {
+                    Disposition::Ignored
+                };
+                self.report
+                    .push(d, ItemKind::Stimulus, name, element(node), why);
                 return Ok(());
             }
             return Err(dangling("neuron", &target, target_node));

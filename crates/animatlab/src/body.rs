@@ -125,9 +125,7 @@ fn part(rb: Node<'_, '_>) -> Result<BodyPart, ImportError> {
 fn part_of_joint(j: Node<'_, '_>) -> BodyPart {
     let type_name = xml::opt_text(j, "Type")
         .filter(|t| !t.is_empty())
-        .or_else(|| {
-            xml::opt_text(j, "PartType").map(|t| t.rsplit('.').next().unwrap_or(t))
-        })
+        .or_else(|| xml::opt_text(j, "PartType").map(|t| t.rsplit('.').next().unwrap_or(t)))
         .unwrap_or("Joint")
         .to_string();
     BodyPart {

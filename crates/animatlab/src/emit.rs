@@ -24,8 +24,8 @@ use std::f64::consts::PI;
 use spinal_syntax::ast::{
     self, Arrow, ArrowKind, Ast, BodyDecl, BodyMember, BodyMemberKind, Ident, Item, ItemKind,
     MotorBinding, NeuronDecl, NumberLit, Param, ParamsDecl, Path, QuantityLit, Segment,
-    SenseBinding, SensorKind, SimDecl, Stp, StpKind, SynapseDecl, Transfer, TransferKind,
-    Value, ValueKind,
+    SenseBinding, SensorKind, SimDecl, Stp, StpKind, SynapseDecl, Transfer, TransferKind, Value,
+    ValueKind,
 };
 use spinal_syntax::source::{FileId, Span};
 
@@ -50,7 +50,8 @@ pub(crate) fn emit(model: &Model, file: &str, report: &mut ImportReport) -> Ast 
     };
     let mut header = vec![
         format!("// Imported from {format}: {}", comment_safe(file)),
-        "// by `spinal import`. Each `animatlab` comment names the element's AnimatLab ID.".to_string(),
+        "// by `spinal import`. Each `animatlab` comment names the element's AnimatLab ID."
+            .to_string(),
     ];
     let lost = report.lost().count();
     if lost > 0 {
@@ -93,14 +94,21 @@ pub(crate) fn emit(model: &Model, file: &str, report: &mut ImportReport) -> Ast 
     let mut settings = Vec::new();
     if dt.is_finite() {
         settings.push(param("dt", quantity(dt, "ms")));
-        let distinct: BTreeSet<u64> = model.modules.iter().map(|m| m.time_step.to_bits()).collect();
+        let distinct: BTreeSet<u64> = model
+            .modules
+            .iter()
+            .map(|m| m.time_step.to_bits())
+            .collect();
         if distinct.len() > 1 {
             report.push(
                 Disposition::Approximated,
                 RItem::ModuleSetting,
                 "",
                 model.modules[0].element.clone(),
-                format!("modules use different time steps; the network runs at the smallest, {} ms", fmt_num(dt * 1e3)),
+                format!(
+                    "modules use different time steps; the network runs at the smallest, {} ms",
+                    fmt_num(dt * 1e3)
+                ),
             );
         }
     }
@@ -164,7 +172,11 @@ pub(crate) fn emit(model: &Model, file: &str, report: &mut ImportReport) -> Ast 
             format!(
                 "// AnimatLab {} neurons: C = τ·Size, g_leak = Size·1 µS; no reset{}.",
                 if spiking { "spiking" } else { "non-spiking" },
-                if spiking { ", AHP and accommodation" } else { "" }
+                if spiking {
+                    ", AHP and accommodation"
+                } else {
+                    ""
+                }
             ),
         ];
         items.push(it);
@@ -180,7 +192,8 @@ pub(crate) fn emit(model: &Model, file: &str, report: &mut ImportReport) -> Ast 
             .filter(|p| {
                 !common.iter().any(|c| {
                     c.name.name == p.name.name
-                        && spinal_syntax::print_value(&c.value) == spinal_syntax::print_value(&p.value)
+                        && spinal_syntax::print_value(&c.value)
+                            == spinal_syntax::print_value(&p.value)
                 })
             })
             .cloned()
@@ -341,10 +354,35 @@ fn slug(raw: &str) -> String {
 fn is_keyword(s: &str) -> bool {
     matches!(
         s,
-        "network" | "body" | "sim" | "include" | "index" | "params" | "synapse" | "module"
-            | "instance" | "neuron" | "for" | "in" | "sense" | "motor" | "true" | "false"
-            | "sensor" | "muscle" | "tune" | "other" | "lif" | "graded" | "spiking"
-            | "electrical" | "depress" | "facilitate" | "linear" | "sigmoid" | "window"
+        "network"
+            | "body"
+            | "sim"
+            | "include"
+            | "index"
+            | "params"
+            | "synapse"
+            | "module"
+            | "instance"
+            | "neuron"
+            | "for"
+            | "in"
+            | "sense"
+            | "motor"
+            | "true"
+            | "false"
+            | "sensor"
+            | "muscle"
+            | "tune"
+            | "other"
+            | "lif"
+            | "graded"
+            | "spiking"
+            | "electrical"
+            | "depress"
+            | "facilitate"
+            | "linear"
+            | "sigmoid"
+            | "window"
     )
 }
 
@@ -369,7 +407,11 @@ fn id_comment(id: &str, original: &str, name: &str) -> String {
     if original == name || original.is_empty() {
         format!("// animatlab {}", comment_safe(id))
     } else {
-        format!("// animatlab {} \"{}\"", comment_safe(id), comment_safe(original))
+        format!(
+            "// animatlab {} \"{}\"",
+            comment_safe(id),
+            comment_safe(original)
+        )
     }
 }
 
@@ -405,10 +447,11 @@ fn param(name: &str, value: Value) -> Param {
 fn quantity(si: f64, unit: &str) -> Value {
     // `from_si` rounds the written number; rebuilding from that number gives the SI value
     // the parser computes from the text, so the tree equals its own round trip.
-    let kind = match QuantityLit::from_si(si, unit).and_then(|q| QuantityLit::new(q.number.value, unit)) {
-        Ok(q) => ValueKind::Quantity(q),
-        Err(_) => ValueKind::Number(NumberLit::new(si)),
-    };
+    let kind =
+        match QuantityLit::from_si(si, unit).and_then(|q| QuantityLit::new(q.number.value, unit)) {
+            Ok(q) => ValueKind::Quantity(q),
+            Err(_) => ValueKind::Number(NumberLit::new(si)),
+        };
     Value::new(kind, Span::default())
 }
 
@@ -433,7 +476,14 @@ fn neuron_params(n: &Neuron, m: &IfModule, spiking: bool, extra_current: f64) ->
         param("E_rest", quantity(n.v_rest, "mV")),
         param(
             "V_init",
-            quantity(if at_bottom { n.v_rest + 7.408e-3 } else { n.v_rest }, "mV"),
+            quantity(
+                if at_bottom {
+                    n.v_rest + 7.408e-3
+                } else {
+                    n.v_rest
+                },
+                "mV",
+            ),
         ),
         param("I", quantity(n.tonic + extra_current, "nA")),
         param("noise_v", quantity(n.noise, "mV")),
@@ -478,8 +528,7 @@ fn is_bare_number(p: &Param) -> bool {
 /// the value the neuron has anyway).
 fn parse_safe(params: Vec<Param>, full: &[Param]) -> Vec<Param> {
     let plain = |p: &Param| p.name.name.chars().all(|c| c.is_ascii_alphabetic());
-    let (nums, mut others): (Vec<Param>, Vec<Param>) =
-        params.into_iter().partition(is_bare_number);
+    let (nums, mut others): (Vec<Param>, Vec<Param>) = params.into_iter().partition(is_bare_number);
     if nums.is_empty() {
         return others;
     }
@@ -545,7 +594,10 @@ fn common_params(group: &[&Vec<Param>]) -> Vec<Param> {
         .collect()
 }
 
-fn synapse_params(t: &crate::model::SynapseType, report: &mut ImportReport) -> (&'static str, Vec<Param>) {
+fn synapse_params(
+    t: &crate::model::SynapseType,
+    report: &mut ImportReport,
+) -> (&'static str, Vec<Param>) {
     match &t.kind {
         SynapseKind::Spiking(s) => {
             let mut p = vec![
@@ -626,7 +678,10 @@ fn connection_params(
             arrow_for(g.e_syn, post),
             vec![param("g_max", quantity(g.syn_amp * size, "uS"))],
         ),
-        SynapseKind::Electrical(e) => (ArrowKind::Electrical, vec![param("g", quantity(e.low, "uS"))]),
+        SynapseKind::Electrical(e) => (
+            ArrowKind::Electrical,
+            vec![param("g", quantity(e.low, "uS"))],
+        ),
     }
 }
 
@@ -734,7 +789,10 @@ fn sensor_transfer(
             }
             Ok((transfer(TransferKind::Linear, args), limits_note))
         }
-        GainShape::Polynomial => Err("a quadratic or cubic gain; spinal's transfers are linear, window and sigmoid".to_string()),
+        GainShape::Polynomial => Err(
+            "a quadratic or cubic gain; spinal's transfers are linear, window and sigmoid"
+                .to_string(),
+        ),
         GainShape::Sigmoid => {
             // B/(1 + exp(C (A − k x))) + D = B/(1 + exp(C k (A/k − x))) + D; with D = −B it
             // is −B/(1 + exp(−C k (A/k − x))).
@@ -760,7 +818,9 @@ fn sensor_transfer(
                 limits_note,
             ))
         }
-        GainShape::Bell => Err("a bell-shaped gain; spinal's transfers are linear, window and sigmoid".to_string()),
+        GainShape::Bell => {
+            Err("a bell-shaped gain; spinal's transfers are linear, window and sigmoid".to_string())
+        }
     }
 }
 
@@ -780,7 +840,8 @@ fn bindings(
                 data_type,
                 neuron,
             } => {
-                let (Some(p), Some(nname)) = (model.body_part(part), neuron_names.get(neuron)) else {
+                let (Some(p), Some(nname)) = (model.body_part(part), neuron_names.get(neuron))
+                else {
                     continue;
                 };
                 let Some((kind, suffix, k, note)) = sensor_of(data_type) else {
@@ -789,7 +850,9 @@ fn bindings(
                         RItem::Adapter,
                         a.name.clone(),
                         a.element.clone(),
-                        format!("sensor data type {data_type} has no spinal sensor kind; not imported"),
+                        format!(
+                            "sensor data type {data_type} has no spinal sensor kind; not imported"
+                        ),
                     );
                     continue;
                 };
@@ -817,7 +880,13 @@ fn bindings(
                     .0
                     .clone();
                 for why in [note.map(str::to_string), approx].into_iter().flatten() {
-                    report.push(Disposition::Approximated, RItem::Adapter, a.name.clone(), a.element.clone(), why);
+                    report.push(
+                        Disposition::Approximated,
+                        RItem::Adapter,
+                        a.name.clone(),
+                        a.element.clone(),
+                        why,
+                    );
                 }
                 items.push((
                     ItemKind::Sense(SenseBinding {
@@ -836,28 +905,55 @@ fn bindings(
                 part,
                 target_data_type,
             } => {
-                let (Some(p), Some(nname)) = (model.body_part(part), neuron_names.get(neuron)) else {
+                let (Some(p), Some(nname)) = (model.body_part(part), neuron_names.get(neuron))
+                else {
                     continue;
                 };
                 let target = target_data_type.as_deref().unwrap_or("MembraneVoltage");
                 let lost = |report: &mut ImportReport, why: String| {
-                    report.push(Disposition::Lost, RItem::Adapter, a.name.clone(), a.element.clone(), why);
+                    report.push(
+                        Disposition::Lost,
+                        RItem::Adapter,
+                        a.name.clone(),
+                        a.element.clone(),
+                        why,
+                    );
                 };
                 if data_type != "MembraneVoltage" || target != "MembraneVoltage" {
                     lost(report, format!("{data_type} → {target} of `{}`; only membrane voltage → muscle is imported", p.name));
                     continue;
                 }
                 if !matches!(p.kind, PartKind::Muscle | PartKind::StretchReceptor) {
-                    lost(report, format!("output to `{}`, which is not a muscle; not imported", p.name));
+                    lost(
+                        report,
+                        format!(
+                            "output to `{}`, which is not a muscle; not imported",
+                            p.name
+                        ),
+                    );
                     continue;
                 }
                 let g = &a.gain;
-                if g.shape != GainShape::Polynomial || g.a != 0.0 || g.b != 0.0 || g.c == 0.0 || g.limits.is_some() {
-                    lost(report, "a motor gain that is not linear; not imported".to_string());
+                if g.shape != GainShape::Polynomial
+                    || g.a != 0.0
+                    || g.b != 0.0
+                    || g.c == 0.0
+                    || g.limits.is_some()
+                {
+                    lost(
+                        report,
+                        "a motor gain that is not linear; not imported".to_string(),
+                    );
                     continue;
                 }
                 let Some([st_a, _st_b, st_c, st_d]) = p.stimulus_tension else {
-                    lost(report, format!("muscle `{}` has no stimulus–tension curve; not imported", p.name));
+                    lost(
+                        report,
+                        format!(
+                            "muscle `{}` has no stimulus–tension curve; not imported",
+                            p.name
+                        ),
+                    );
                     continue;
                 };
                 // activation = ST(C·V + D) / B = 1/(1 + exp(C_st (A_st − C V − D)))
@@ -878,12 +974,21 @@ fn bindings(
                         RItem::Adapter,
                         a.name.clone(),
                         a.element.clone(),
-                        format!("the stimulus–tension offset D = {} N of `{}` is dropped", fmt_num(st_d), p.name),
+                        format!(
+                            "the stimulus–tension offset D = {} N of `{}` is dropped",
+                            fmt_num(st_d),
+                            p.name
+                        ),
                     );
                 }
                 let muscle = members
                     .entry((p.id.clone(), 1u8))
-                    .or_insert_with(|| (member_names.unique(&p.name, "muscle"), BodyMemberKind::Muscle))
+                    .or_insert_with(|| {
+                        (
+                            member_names.unique(&p.name, "muscle"),
+                            BodyMemberKind::Muscle,
+                        )
+                    })
                     .0
                     .clone();
                 items.push((

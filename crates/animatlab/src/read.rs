@@ -43,7 +43,12 @@ impl Fmt {
     }
 
     /// A dimensionless factor the `.aproj` stores as a ScaledNumber with Scale `None`.
-    pub(crate) fn factor(self, n: Node<'_, '_>, asim: &str, aproj: &str) -> Result<f64, ImportError> {
+    pub(crate) fn factor(
+        self,
+        n: Node<'_, '_>,
+        asim: &str,
+        aproj: &str,
+    ) -> Result<f64, ImportError> {
         match self {
             Fmt::Asim => xml::num(n, asim),
             Fmt::Aproj => xml::scaled(n, aproj),
@@ -51,12 +56,22 @@ impl Fmt {
     }
 
     /// A dimensionless number that both formats store as plain text.
-    pub(crate) fn plain(self, n: Node<'_, '_>, asim: &str, aproj: &str) -> Result<f64, ImportError> {
+    pub(crate) fn plain(
+        self,
+        n: Node<'_, '_>,
+        asim: &str,
+        aproj: &str,
+    ) -> Result<f64, ImportError> {
         xml::num(n, self.pick(asim, aproj))
     }
 
     /// A `True`/`False` field.
-    pub(crate) fn flag(self, n: Node<'_, '_>, asim: &str, aproj: &str) -> Result<bool, ImportError> {
+    pub(crate) fn flag(
+        self,
+        n: Node<'_, '_>,
+        asim: &str,
+        aproj: &str,
+    ) -> Result<bool, ImportError> {
         xml::flag(n, self.pick(asim, aproj))
     }
 
@@ -137,7 +152,13 @@ pub(crate) fn report_module(m: &IfModule, report: &mut ImportReport) {
     ];
     for (on, why) in flags {
         if on {
-            report.push(Disposition::Lost, ItemKind::ModuleSetting, "", m.element.clone(), why);
+            report.push(
+                Disposition::Lost,
+                ItemKind::ModuleSetting,
+                "",
+                m.element.clone(),
+                why,
+            );
         }
     }
 }
@@ -147,7 +168,11 @@ fn ca_gate(fmt: Fmt, g: Node<'_, '_>) -> Result<CaGate, ImportError> {
         mid: fmt.q(g, "MidPoint", "MidPoint", MV)?,
         // Both formats store the slope in 1/mV (the .aproj with Scale "None").
         slope: fmt.factor(g, "Slope", "Slope")? * 1e3,
-        tau: positive(fmt.q(g, "TimeConstant", "TimeConstant", MS)?, g, "TimeConstant")?,
+        tau: positive(
+            fmt.q(g, "TimeConstant", "TimeConstant", MS)?,
+            g,
+            "TimeConstant",
+        )?,
     })
 }
 
@@ -171,7 +196,11 @@ pub(crate) fn neuron(
             ion_channels += 1;
             let enabled = xml::flag_or(ch, "Enabled", true)?;
             report.push(
-                if enabled { Disposition::Lost } else { Disposition::Ignored },
+                if enabled {
+                    Disposition::Lost
+                } else {
+                    Disposition::Ignored
+                },
                 ItemKind::IonChannel,
                 xml::opt_text(ch, "Name").unwrap_or(""),
                 element(ch),
@@ -208,7 +237,11 @@ pub(crate) fn neuron(
         tonic: fmt.q(n, "TonicStimulus", "TonicStimulus", NA)?,
         noise: fmt.q(n, "Noise", "TonicNoise", MV)?,
         v_rest: fmt.q(n, "RestingPot", "RestingPotential", MV)?,
-        size: positive(fmt.factor(n, "Size", "RelativeSize")?, n, fmt.pick("Size", "RelativeSize"))?,
+        size: positive(
+            fmt.factor(n, "Size", "RelativeSize")?,
+            n,
+            fmt.pick("Size", "RelativeSize"),
+        )?,
         tau: positive(
             fmt.q(n, "TimeConst", "TimeConstant", MS)?,
             n,
@@ -239,12 +272,20 @@ pub(crate) fn neuron(
 }
 
 /// Reads a synapse type's parameters; `kind` is 0 spiking, 1 graded, 2 electrical.
-pub(crate) fn synapse_kind(fmt: Fmt, n: Node<'_, '_>, kind: u32) -> Result<SynapseKind, ImportError> {
+pub(crate) fn synapse_kind(
+    fmt: Fmt,
+    n: Node<'_, '_>,
+    kind: u32,
+) -> Result<SynapseKind, ImportError> {
     Ok(match kind {
         0 => SynapseKind::Spiking(SpikingType {
             e_syn: fmt.q(n, "Equil", "EquilibriumPotential", MV)?,
             syn_amp: fmt.q(n, "SynAmp", "SynapticConductance", US)?,
-            decay: positive(fmt.q(n, "Decay", "DecayRate", MS)?, n, fmt.pick("Decay", "DecayRate"))?,
+            decay: positive(
+                fmt.q(n, "Decay", "DecayRate", MS)?,
+                n,
+                fmt.pick("Decay", "DecayRate"),
+            )?,
             rel_facil: fmt.factor(n, "RelFacil", "RelativeFacilitation")?,
             facil_decay: positive(
                 fmt.q(n, "FacilDecay", "FacilitationDecay", MS)?,

@@ -10,7 +10,11 @@ use roxmltree::{Document, Node, ParsingOptions};
 use crate::error::{ErrorKind, ImportError};
 
 /// Parses `text` as XML within the given limits.
-pub(crate) fn parse(text: &str, max_bytes: usize, max_depth: usize) -> Result<Document<'_>, ImportError> {
+pub(crate) fn parse(
+    text: &str,
+    max_bytes: usize,
+    max_depth: usize,
+) -> Result<Document<'_>, ImportError> {
     if text.len() > max_bytes {
         return Err(ImportError::new(
             ErrorKind::TooLarge,
@@ -157,7 +161,10 @@ pub(crate) fn path(node: Node<'_, '_>) -> String {
                 Some(p) => {
                     let mut index = 0;
                     let mut count = 0;
-                    for s in p.children().filter(|s| s.is_element() && s.tag_name().name() == name) {
+                    for s in p
+                        .children()
+                        .filter(|s| s.is_element() && s.tag_name().name() == name)
+                    {
                         count += 1;
                         if s == n {
                             index = count;

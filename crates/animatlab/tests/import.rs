@@ -13,12 +13,19 @@ use spinal_syntax::ast::{ItemKind as AItem, ValueKind};
 use spinal_syntax::source::SourceMap;
 
 fn fixture(name: &str) -> String {
-    let p = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/animatlab")).join(name);
+    let p = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/fixtures/animatlab"
+    ))
+    .join(name);
     std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("fixture {}: {e}", p.display()))
 }
 
 fn sample(name: &str) -> Option<String> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/animatlab-samples"));
+    let dir = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/animatlab-samples"
+    ));
     let p = dir.join(name);
     match std::fs::read_to_string(&p) {
         Ok(t) => Some(t),
@@ -48,7 +55,10 @@ fn round_trip(name: &str, imp: &Imported) -> spinal_net::CheckedNetwork {
     let ast = spinal_syntax::parse(file, &imp.text)
         .unwrap_or_else(|d| panic!("{name}: printed text does not parse: {d:?}\n{}", imp.text));
     if !spinal_syntax::same_modulo_spans(&ast, &imp.ast) {
-        let (a, b) = (spinal_syntax::strip_spans(&ast), spinal_syntax::strip_spans(&imp.ast));
+        let (a, b) = (
+            spinal_syntax::strip_spans(&ast),
+            spinal_syntax::strip_spans(&imp.ast),
+        );
         let first = a.items.iter().zip(&b.items).find(|(x, y)| x != y);
         panic!(
             "{name}: parse(print(ast)) differs from the AST ({} vs {} items); first difference:\n{first:#?}",
@@ -56,7 +66,11 @@ fn round_trip(name: &str, imp: &Imported) -> spinal_net::CheckedNetwork {
             b.items.len()
         );
     }
-    assert_eq!(spinal_syntax::print(&ast), imp.text, "{name}: printing is not stable");
+    assert_eq!(
+        spinal_syntax::print(&ast),
+        imp.text,
+        "{name}: printing is not stable"
+    );
     let (net, diags) = spinal_net::lower_asts(&[&ast], &sources);
     assert!(
         !diags.has_errors(),
@@ -111,7 +125,12 @@ fn close(a: f64, b: f64) -> bool {
 fn minimal_asim_maps_every_supported_element() {
     let imp = import_ok("minimal.asim", &fixture("minimal.asim"));
     let c = imp.report.counts;
-    assert_eq!((c.spiking_neurons, c.graded_neurons), (2, 1), "{}", imp.report.render());
+    assert_eq!(
+        (c.spiking_neurons, c.graded_neurons),
+        (2, 1),
+        "{}",
+        imp.report.render()
+    );
     assert_eq!(
         (c.spiking_synapses, c.graded_synapses, c.electrical_synapses),
         (2, 1, 1)
@@ -126,7 +145,10 @@ fn minimal_asim_maps_every_supported_element() {
     assert!(close(neuron_param(&imp, "post_b", "I"), 3e-9));
     assert!(close(neuron_param(&imp, "pre_a", "I"), 2e-9));
     // A Ca burster starting at the bottom of its burst.
-    assert!(close(neuron_param(&imp, "ext_mv", "V_init"), -0.1 + 7.408e-3));
+    assert!(close(
+        neuron_param(&imp, "ext_mv", "V_init"),
+        -0.1 + 7.408e-3
+    ));
     assert!(close(neuron_param(&imp, "ext_mv", "h_init"), 0.0208));
     assert!(close(neuron_param(&imp, "ext_mv", "m_slope"), 45.81));
     assert_eq!(neuron_decl(&imp, "ext_mv").base.name, "animatlab_graded");
@@ -140,13 +162,32 @@ fn minimal_asim_maps_every_supported_element() {
             _ => None,
         })
         .expect("spiking connection");
-    let g = conn.params.iter().find(|p| p.name.name == "g_max").expect("g_max");
-    assert!(close(g.value.as_quantity().map_or(0.0, |q| q.value_si), 3e-6));
-    assert!(imp.text.contains("stp = facilitate(1.5, 100 ms)"), "{}", imp.text);
+    let g = conn
+        .params
+        .iter()
+        .find(|p| p.name.name == "g_max")
+        .expect("g_max");
+    assert!(close(
+        g.value.as_quantity().map_or(0.0, |q| q.value_si),
+        3e-6
+    ));
+    assert!(
+        imp.text.contains("stp = facilitate(1.5, 100 ms)"),
+        "{}",
+        imp.text
+    );
     // Lost: the windowed stimulus, the FR neuron and its synapse, the body parts.
     assert_eq!(imp.report.count(ItemKind::Stimulus, Disposition::Lost), 1);
-    assert_eq!(imp.report.count(ItemKind::FiringRateNeuron, Disposition::Lost), 1);
-    assert_eq!(imp.report.count(ItemKind::FiringRateSynapse, Disposition::Lost), 1);
+    assert_eq!(
+        imp.report
+            .count(ItemKind::FiringRateNeuron, Disposition::Lost),
+        1
+    );
+    assert_eq!(
+        imp.report
+            .count(ItemKind::FiringRateSynapse, Disposition::Lost),
+        1
+    );
     assert_eq!(imp.report.count(ItemKind::BodyPart, Disposition::Lost), 4);
     let render = imp.report.render();
     assert!(render.contains("minimal.asim:"), "{render}");
@@ -157,22 +198,43 @@ fn minimal_asim_maps_every_supported_element() {
 #[test]
 fn body_interface_names_the_parts_in_use() {
     let imp = import_ok("minimal.asim", &fixture("minimal.asim"));
-    assert!(imp.text.contains("sensor knee_angle : angle"), "{}", imp.text);
-    assert!(imp.text.contains("sensor shank_contact : force"), "{}", imp.text);
-    assert!(imp.text.contains("muscle knee_extensor"), "{}", imp.text);
-    assert!(imp.text.contains("sense knee_angle -> pre_a : linear(gain = 12.82 nA/rad)"), "{}", imp.text);
     assert!(
-        imp.text.contains("sense shank_contact -> post_b : sigmoid(max = 10 nA, mid = 0.7 N, slope = 25 /N)"),
+        imp.text.contains("sensor knee_angle : angle"),
+        "{}",
+        imp.text
+    );
+    assert!(
+        imp.text.contains("sensor shank_contact : force"),
+        "{}",
+        imp.text
+    );
+    assert!(imp.text.contains("muscle knee_extensor"), "{}", imp.text);
+    assert!(
+        imp.text
+            .contains("sense knee_angle -> pre_a : linear(gain = 12.82 nA/rad)"),
+        "{}",
+        imp.text
+    );
+    assert!(
+        imp.text.contains(
+            "sense shank_contact -> post_b : sigmoid(max = 10 nA, mid = 0.7 N, slope = 25 /N)"
+        ),
         "{}",
         imp.text
     );
     // The muscle's stimulus–tension curve (A −40 mV, C 150 /V) is the motor transfer.
     assert!(
-        imp.text.contains("motor ext_mv -> knee_extensor : sigmoid(max = 1, mid = -40 mV, slope = 0.15 /mV)"),
+        imp.text.contains(
+            "motor ext_mv -> knee_extensor : sigmoid(max = 1, mid = -40 mV, slope = 0.15 /mV)"
+        ),
         "{}",
         imp.text
     );
-    assert_eq!(imp.report.count(ItemKind::Adapter, Disposition::Approximated), 1);
+    assert_eq!(
+        imp.report
+            .count(ItemKind::Adapter, Disposition::Approximated),
+        1
+    );
 }
 
 #[test]
@@ -181,12 +243,20 @@ fn minimal_aproj_resolves_subsystems_and_off_page_connectors() {
     let m = &imp.model;
     assert_eq!(m.neurons.len(), 2, "{}", imp.report.render());
     assert_eq!(m.connections.len(), 1);
-    assert_eq!(m.connections[0].source, "n-a", "the OffPage stands for Pre A");
+    assert_eq!(
+        m.connections[0].source, "n-a",
+        "the OffPage stands for Pre A"
+    );
     assert!(close(m.connections[0].delay, 1.5e-3));
     // JointRotationDeg: the sigmoid's midpoint stays 15 deg, its slope becomes per radian.
     assert!(imp.text.contains("mid = 15 deg"), "{}", imp.text);
     let slope = 5.0 * 180.0 / std::f64::consts::PI;
-    assert!(imp.text.contains(&format!("slope = {} /rad", format_12(slope))), "{}", imp.text);
+    assert!(
+        imp.text
+            .contains(&format!("slope = {} /rad", format_12(slope))),
+        "{}",
+        imp.text
+    );
     // A stimulus on from 0 s to the end (5 s) is constant.
     assert!(close(neuron_param(&imp, "post_b", "I"), 3e-9));
     round_trip("minimal_aproj", &imp);
@@ -215,24 +285,46 @@ fn a_synapse_to_a_missing_neuron_is_an_error_at_its_target_id() {
     assert!(e.message.contains("n-missing"), "{e}");
     let path = e.element.clone().unwrap_or_default();
     assert!(path.ends_with("Connexions/Connexion[3]/TargetID"), "{path}");
-    let line = text.lines().position(|l| l.contains("n-missing")).map_or(0, |i| i as u32 + 1);
+    let line = text
+        .lines()
+        .position(|l| l.contains("n-missing"))
+        .map_or(0, |i| i as u32 + 1);
     assert_eq!(e.line, line);
 }
 
 #[test]
 fn an_off_page_connector_to_nothing_is_an_error() {
-    let e = import("dangling_offpage.aproj", &fixture("dangling_offpage.aproj"), &opts()).unwrap_err();
+    let e = import(
+        "dangling_offpage.aproj",
+        &fixture("dangling_offpage.aproj"),
+        &opts(),
+    )
+    .unwrap_err();
     assert_eq!(e.kind, ErrorKind::DanglingId, "{e}");
     assert!(e.message.contains("n-gone"), "{e}");
-    assert!(e.element.as_deref().unwrap_or("").ends_with("LinkedNodeID"), "{e}");
+    assert!(
+        e.element.as_deref().unwrap_or("").ends_with("LinkedNodeID"),
+        "{e}"
+    );
 }
 
 #[test]
 fn an_unknown_unit_scale_is_an_error_naming_the_element() {
-    let e = import("unknown_scale.aproj", &fixture("unknown_scale.aproj"), &opts()).unwrap_err();
+    let e = import(
+        "unknown_scale.aproj",
+        &fixture("unknown_scale.aproj"),
+        &opts(),
+    )
+    .unwrap_err();
     assert_eq!(e.kind, ErrorKind::UnknownScale, "{e}");
     assert!(e.message.contains("\"mili\""), "{e}");
-    assert!(e.element.as_deref().unwrap_or("").ends_with("Node[1]/TimeConstant"), "{e}");
+    assert!(
+        e.element
+            .as_deref()
+            .unwrap_or("")
+            .ends_with("Node[1]/TimeConstant"),
+        "{e}"
+    );
     assert!(e.line > 0 && e.column > 0);
 }
 
@@ -250,7 +342,11 @@ fn deep_nesting_is_refused_without_overflowing_the_stack() {
     assert!(e.message.contains("deeper than 256"), "{e}");
     // Far deeper than any file, and still an error, not a crash.
     let depth = 200_000;
-    let text = format!("<Simulation>{}{}</Simulation>", "<X>".repeat(depth), "</X>".repeat(depth));
+    let text = format!(
+        "<Simulation>{}{}</Simulation>",
+        "<X>".repeat(depth),
+        "</X>".repeat(depth)
+    );
     let e = import("deeper.asim", &text, &opts()).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Limit, "{e}");
 }
@@ -260,11 +356,17 @@ fn generated_asim(n: usize) -> String {
     let base = fixture("psp.asim");
     let start = base.find("<Neuron>").expect("neuron");
     let end = base.find("</Neurons>").expect("neurons end");
-    let one = &base[start..base[start..].find("</Neuron>").map_or(end, |i| start + i + 9)];
+    let one = &base[start
+        ..base[start..]
+            .find("</Neuron>")
+            .map_or(end, |i| start + i + 9)];
     let mut neurons = String::new();
     let mut cx = String::new();
     for i in 0..n {
-        neurons.push_str(&one.replace("n-pre", &format!("n-{i}")).replace("<Name>Pre<", &format!("<Name>Cell {i}<")));
+        neurons.push_str(
+            &one.replace("n-pre", &format!("n-{i}"))
+                .replace("<Name>Pre<", &format!("<Name>Cell {i}<")),
+        );
         neurons.push('\n');
         if i > 0 {
             cx.push_str(&format!(
@@ -275,7 +377,14 @@ fn generated_asim(n: usize) -> String {
     }
     let cx_start = base.find("<Connexions>").expect("cx") + "<Connexions>\n".len();
     let cx_end = base.find("</Connexions>").expect("cx end");
-    format!("{}{}{}{}{}", &base[..start], neurons, &base[end..cx_start], cx, &base[cx_end..])
+    format!(
+        "{}{}{}{}{}",
+        &base[..start],
+        neurons,
+        &base[end..cx_start],
+        cx,
+        &base[cx_end..]
+    )
 }
 
 #[test]
@@ -319,7 +428,16 @@ fn a_non_animatlab_root_is_an_error() {
 /// AnimatLab's own update for the postsynaptic cell (`animatlab-format.md` §5–6, engine
 /// units): the pooled conductance jumps by G when the spike arrives, is used, then decays;
 /// `E ← E·DCE + g (E_syn − Vrest)(1 − DCE)/Gtot` with `Gtot = 1 + g`, `DCE = exp(−Gtot dt/τ)`.
-fn animatlab_psp(steps: usize, arrive: usize, g: f64, decay: f64, e_syn: f64, v_rest: f64, tau: f64, dt: f64) -> Vec<f64> {
+fn animatlab_psp(
+    steps: usize,
+    arrive: usize,
+    g: f64,
+    decay: f64,
+    e_syn: f64,
+    v_rest: f64,
+    tau: f64,
+    dt: f64,
+) -> Vec<f64> {
     let mut e = 0.0;
     let mut gk = 0.0;
     let mut out = Vec::with_capacity(steps);
@@ -367,7 +485,10 @@ fn an_imported_spiking_synapse_reproduces_animatlabs_psp() {
     assert_eq!(pre_spikes, vec![0], "the presynaptic cell fires once");
     // AnimatLab units: ms, mV, µS.  Post: Vrest −65 mV, τ 8 ms, Size 2; link G 1.5 µS,
     // E_syn −10 mV, decay 10 ms, delay 1 ms = 5 steps.
-    let onset = v.iter().position(|x| (x - -0.065).abs() > 1e-12).expect("a PSP");
+    let onset = v
+        .iter()
+        .position(|x| (x - -0.065).abs() > 1e-12)
+        .expect("a PSP");
     let expected_onset = 1 + 5;
     assert!(
         onset.abs_diff(expected_onset) <= 1,
@@ -376,7 +497,10 @@ fn an_imported_spiking_synapse_reproduces_animatlabs_psp() {
     let reference = animatlab_psp(steps, onset, 1.5, 10.0, -10.0, -65.0, 8.0, 0.2);
     for (s, (a, b)) in v.iter().zip(&reference).enumerate() {
         let b = b * 1e-3;
-        assert!((a - b).abs() < 1e-9, "step {s}: spinal {a} V, AnimatLab {b} V");
+        assert!(
+            (a - b).abs() < 1e-9,
+            "step {s}: spinal {a} V, AnimatLab {b} V"
+        );
     }
     let peak = reference.iter().copied().fold(f64::MIN, f64::max);
     assert!(peak > -65.0 + 5.0, "a PSP of a few mV: peak {peak} mV");
@@ -412,26 +536,53 @@ fn spiking_chemical_synapses_sample() {
         .iter()
         .map(|c| {
             let t = m.synapse_type(&c.type_id).map_or("", |t| t.name.as_str());
-            (by_name(&c.source).to_string(), by_name(&c.target).to_string(), t.to_string(), c.g)
+            (
+                by_name(&c.source).to_string(),
+                by_name(&c.target).to_string(),
+                t.to_string(),
+                c.g,
+            )
         })
         .collect();
     links.sort_by(|a, b| a.0.cmp(&b.0));
-    assert_eq!((links[0].0.as_str(), links[0].1.as_str(), links[0].2.as_str()), ("1", "3", "Nicotinic ACh"));
+    assert_eq!(
+        (
+            links[0].0.as_str(),
+            links[0].1.as_str(),
+            links[0].2.as_str()
+        ),
+        ("1", "3", "Nicotinic ACh")
+    );
     assert!(close(links[0].3, 1.5e-6));
-    assert_eq!((links[1].0.as_str(), links[1].1.as_str(), links[1].2.as_str()), ("2", "3", "Hyperpolarizing IPSP"));
+    assert_eq!(
+        (
+            links[1].0.as_str(),
+            links[1].1.as_str(),
+            links[1].2.as_str()
+        ),
+        ("2", "3", "Hyperpolarizing IPSP")
+    );
     assert!(close(links[1].3, 0.5e-6));
     for t in &m.synapse_types {
         let SynapseKind::Spiking(s) = &t.kind else {
             panic!("{} is not spiking", t.name)
         };
         match t.name.as_str() {
-            "Hyperpolarizing IPSP" => assert!(close(s.e_syn, -0.07) && close(s.decay, 0.01) && close(s.rel_facil, 1.5)),
-            "Nicotinic ACh" => assert!(close(s.e_syn, -0.01) && close(s.decay, 0.015) && close(s.rel_facil, 2.5)),
+            "Hyperpolarizing IPSP" => {
+                assert!(close(s.e_syn, -0.07) && close(s.decay, 0.01) && close(s.rel_facil, 1.5))
+            }
+            "Nicotinic ACh" => {
+                assert!(close(s.e_syn, -0.01) && close(s.decay, 0.015) && close(s.rel_facil, 2.5))
+            }
             other => panic!("unexpected type {other}"),
         }
     }
     // 10 types defined (5 spiking, 3 non-spiking, 2 electrical); 8 unused.
-    assert_eq!(imp.report.count(ItemKind::SynapseType, Disposition::Ignored), 8);
+    assert_eq!(
+        imp.report
+            .count(ItemKind::SynapseType, Disposition::Ignored),
+        8
+    );
     round_trip("spiking_chemical_synapses", &imp);
 }
 
@@ -453,12 +604,17 @@ fn ion_channel_half_centers_sample() {
     assert_eq!(m.connections.len(), 2);
     let t = m.synapse_type(&m.connections[0].type_id).expect("type");
     assert_eq!(t.name, "Hyperpolarizing IPSP");
-    let SynapseKind::Spiking(s) = &t.kind else { panic!("spiking") };
+    let SynapseKind::Spiking(s) = &t.kind else {
+        panic!("spiking")
+    };
     assert!(close(s.decay, 0.1));
     for c in &m.connections {
         assert!(close(c.g, 0.5e-6));
     }
-    assert!(m.connections[0].source == m.connections[1].target && m.connections[0].target == m.connections[1].source);
+    assert!(
+        m.connections[0].source == m.connections[1].target
+            && m.connections[0].target == m.connections[1].source
+    );
     round_trip("ion_channel_half_centers", &imp);
 }
 
@@ -469,20 +625,43 @@ fn stretch_reflex_sample() {
     };
     let imp = import_ok("StretchReflex.aproj", &text);
     let c = imp.report.counts;
-    assert_eq!((c.spiking_neurons, c.graded_neurons), (4, 4), "{}", imp.report.render());
-    let spiking: Vec<&str> = imp.model.neurons.iter().filter(|n| n.threshold <= 0.0).map(|n| n.name.as_str()).collect();
-    for n in ["Bicep Activate", "Tricep Activate", "Bicep Stretch Activate", "Tricep Stretch Activate"] {
+    assert_eq!(
+        (c.spiking_neurons, c.graded_neurons),
+        (4, 4),
+        "{}",
+        imp.report.render()
+    );
+    let spiking: Vec<&str> = imp
+        .model
+        .neurons
+        .iter()
+        .filter(|n| n.threshold <= 0.0)
+        .map(|n| n.name.as_str())
+        .collect();
+    for n in [
+        "Bicep Activate",
+        "Tricep Activate",
+        "Bicep Stretch Activate",
+        "Tricep Stretch Activate",
+    ] {
         assert!(spiking.contains(&n), "{spiking:?}");
     }
     for n in imp.model.neurons.iter().filter(|n| n.threshold > 0.0) {
-        assert!(["SB MN", "ST MN", "SB SN", "ST SN"].contains(&n.name.as_str()), "{}", n.name);
+        assert!(
+            ["SB MN", "ST MN", "SB SN", "ST SN"].contains(&n.name.as_str()),
+            "{}",
+            n.name
+        );
         assert!(close(n.v_rest, -0.1) && close(n.tau, 0.1));
     }
     assert_eq!(lost(&imp, ItemKind::FiringRateNeuron), 2);
     assert_eq!(imp.model.connections.len(), 4);
     assert_eq!(c.spiking_synapses, 4);
     // 8 adapter nodes: each imported or reported.
-    let adapters = c.sensors + c.motors + lost(&imp, ItemKind::Adapter) + imp.report.count(ItemKind::Adapter, Disposition::Ignored);
+    let adapters = c.sensors
+        + c.motors
+        + lost(&imp, ItemKind::Adapter)
+        + imp.report.count(ItemKind::Adapter, Disposition::Ignored);
     assert_eq!(adapters, 8, "{}", imp.report.render());
     assert_eq!(c.sensors, 2, "the two Ia adapters");
     assert!(imp.text.contains("sensor"), "{}", imp.text);
@@ -521,8 +700,14 @@ fn simple_cpg_checks(imp: &Imported) {
         let hc = n.name.ends_with("HC");
         assert_eq!(n.g_ca > 0.0, hc, "{}", n.name);
         if hc {
-            assert!(close(n.g_ca, 1e-6) && close(n.ca_act.mid, -0.04) && close(n.ca_act.slope, 45.81));
-            assert!(close(n.ca_act.tau, 2e-3) && close(n.ca_deact.mid, -0.06) && close(n.ca_deact.tau, 0.581));
+            assert!(
+                close(n.g_ca, 1e-6) && close(n.ca_act.mid, -0.04) && close(n.ca_act.slope, 45.81)
+            );
+            assert!(
+                close(n.ca_act.tau, 2e-3)
+                    && close(n.ca_deact.mid, -0.06)
+                    && close(n.ca_deact.tau, 0.581)
+            );
         }
         if n.name == "CPG Speed" {
             assert!(close(n.tonic, 4e-9));
@@ -534,10 +719,28 @@ fn simple_cpg_checks(imp: &Imported) {
         m.synapse_type(&c.type_id).map(|t| &t.kind),
         Some(SynapseKind::Graded(_))
     )));
-    let used: std::collections::BTreeSet<&str> = m.connections.iter().filter_map(|c| m.synapse_type(&c.type_id)).map(|t| t.name.as_str()).collect();
-    assert_eq!(used.into_iter().collect::<Vec<_>>(), ["Dep CPG Speed", "Dep EPSP CPG", "Dep Input", "Hyp IPSP CPG", "Hyp IPSP CPG 2"]);
+    let used: std::collections::BTreeSet<&str> = m
+        .connections
+        .iter()
+        .filter_map(|c| m.synapse_type(&c.type_id))
+        .map(|t| t.name.as_str())
+        .collect();
+    assert_eq!(
+        used.into_iter().collect::<Vec<_>>(),
+        [
+            "Dep CPG Speed",
+            "Dep EPSP CPG",
+            "Dep Input",
+            "Hyp IPSP CPG",
+            "Hyp IPSP CPG 2"
+        ]
+    );
     // 5 + 5 + 2 types defined; 7 unused.
-    assert_eq!(imp.report.count(ItemKind::SynapseType, Disposition::Ignored), 7);
+    assert_eq!(
+        imp.report
+            .count(ItemKind::SynapseType, Disposition::Ignored),
+        7
+    );
     assert!(m.modules.iter().all(|md| close(md.ca_equil, 0.05)));
     // Both current stimuli are time-windowed: reported, not imported.
     assert_eq!(lost(&imp, ItemKind::Stimulus), 2);
@@ -553,7 +756,10 @@ fn simple_cpg_sample_in_both_formats() {
     };
     let a = import_ok("SimpleCPG.aproj", &aproj);
     let b = import_ok("SimpleCPG_Standalone.asim", &asim);
-    assert!(matches!(a.model.format, spinal_animatlab::model::Format::Aproj { version: 3 }));
+    assert!(matches!(
+        a.model.format,
+        spinal_animatlab::model::Format::Aproj { version: 3 }
+    ));
     simple_cpg_checks(&a);
     simple_cpg_checks(&b);
     same_model(&a.model, &b.model);
@@ -569,7 +775,10 @@ fn same_model(a: &Model, b: &Model) {
     let f = |x: f64, y: f64, what: &str| assert!(close(x, y), "{what}: {x} vs {y}");
     assert_eq!(a.neurons.len(), b.neurons.len());
     for (x, y) in a.neurons.iter().zip(&b.neurons) {
-        assert_eq!((&x.id, &x.name, &x.module, x.enabled), (&y.id, &y.name, &y.module, y.enabled));
+        assert_eq!(
+            (&x.id, &x.name, &x.module, x.enabled),
+            (&y.id, &y.name, &y.module, y.enabled)
+        );
         for (what, p, q) in [
             ("tonic", x.tonic, y.tonic),
             ("noise", x.noise, y.noise),
@@ -619,7 +828,10 @@ fn same_model(a: &Model, b: &Model) {
     }
     assert_eq!(a.connections.len(), b.connections.len());
     for (x, y) in a.connections.iter().zip(&b.connections) {
-        assert_eq!((&x.id, &x.source, &x.target, &x.type_id), (&y.id, &y.source, &y.target, &y.type_id));
+        assert_eq!(
+            (&x.id, &x.source, &x.target, &x.type_id),
+            (&y.id, &y.source, &y.target, &y.type_id)
+        );
         f(x.g, y.g, "g");
         f(x.delay, y.delay, "delay");
     }
@@ -662,9 +874,18 @@ fn every_sample_reads_the_same_with_read_model_and_is_deterministic() {
         assert_eq!(a.report, b.report, "{name}");
         // Every declaration carries its AnimatLab ID.
         for n in &a.model.neurons {
-            assert!(a.text.contains(&format!("// animatlab {}", n.id)), "{name}: {}", n.id);
+            assert!(
+                a.text.contains(&format!("// animatlab {}", n.id)),
+                "{name}: {}",
+                n.id
+            );
         }
-        let ids = a.ast.items.iter().filter(|i| matches!(i.kind, AItem::Neuron(_))).count();
+        let ids = a
+            .ast
+            .items
+            .iter()
+            .filter(|i| matches!(i.kind, AItem::Neuron(_)))
+            .count();
         assert_eq!(ids, a.model.neurons.len());
         // Quantities keep units the language knows.
         for i in &a.ast.items {
