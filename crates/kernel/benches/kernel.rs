@@ -8,6 +8,9 @@
 //! (≤ 4 ms stale at either end of a sample), so samples are flat and long (≥ 100 ms), which
 //! keeps that error to a few per cent per sample and unbiased over many.
 
+// criterion_group! defines an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{
     criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,

@@ -13,6 +13,7 @@ pub(crate) const F_RESET: u8 = 2;
 pub(crate) const F_NOISE_UNIFORM: u8 = 4;
 pub(crate) const F_NOISE_WHITE: u8 = 8;
 pub(crate) const F_AHP: u8 = 16;
+pub(crate) const F_ACC: u8 = 32;
 
 /// Constant per-neuron parameters, precomputed for the step.
 #[derive(Clone, Debug)]
@@ -23,6 +24,8 @@ pub(crate) struct Params {
     pub(crate) g_leak: Vec<f64>,
     /// g_leak · e_rest + i_tonic (A): the constant part of the current numerator.
     pub(crate) j_const: Vec<f64>,
+    /// 1 / g_leak (1/S).
+    pub(crate) inv_g_leak: Vec<f64>,
     /// e^(−g_leak dt / C): the membrane decay factor when only the leak conducts.
     pub(crate) d_leak: Vec<f64>,
     pub(crate) e_rest: Vec<f64>,
@@ -62,6 +65,7 @@ impl Params {
             dt_over_c: col(&|n| dt / n.c),
             g_leak: col(&|n| n.g_leak),
             j_const: col(&|n| n.g_leak * n.e_rest + n.i_tonic),
+            inv_g_leak: col(&|n| 1.0 / n.g_leak),
             d_leak: col(&|n| exp_neg(-n.g_leak * (dt / n.c))),
             e_rest: col(&|n| n.e_rest),
             v_reset: col(&|n| n.v_reset),
@@ -88,6 +92,9 @@ impl Params {
                     }
                     if n.ahp.is_some() {
                         f |= F_AHP;
+                    }
+                    if n.accommodation.is_some() {
+                        f |= F_ACC;
                     }
                     f
                 })

@@ -5,7 +5,7 @@ use crate::fastexp::exp_neg;
 use crate::kernel::Kernel;
 use crate::models::gap;
 use crate::spec::NeuronId;
-use crate::state::{F_NOISE_UNIFORM, F_NOISE_WHITE, F_RESET, F_SPIKING};
+use crate::state::{F_ACC, F_NOISE_UNIFORM, F_NOISE_WHITE, F_RESET, F_SPIKING};
 
 /// Advances `k` by one step; returns the lowest-index diverged neuron and its potential.
 pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
@@ -69,23 +69,25 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
             p.v_reset[i]
         } else {
             // Exact for G and J held over the step: v → v∞ with time constant C/G.
-            let d = if gt == p.g_leak[i] {
-                p.d_leak[i]
+            // Only the leak conducts (current synapses, no input conductance): the decay
+            // factor and 1/G are constants.
+            let (d, v_inf) = if gt == p.g_leak[i] {
+                (p.d_leak[i], jt * p.inv_g_leak[i])
             } else {
-                exp_neg(-gt * p.dt_over_c[i])
+                (exp_neg(-gt * p.dt_over_c[i]), jt / gt)
             };
-            let v_inf = jt / gt;
             let mut v1 = v_inf + (v0 - v_inf) * d;
             if flags & F_NOISE_UNIFORM != 0 {
                 v1 += p.noise_amp[i] * (k.rng.uniform() - 0.5);
             }
             v1
         };
-        // Accommodation (identity when the neuron has none: rel 0, factor 1).
-        let e = p.acc_rel[i] * (v1 - p.e_rest[i]);
-        let th0 = p.theta0[i];
-        k.theta[i] = th0 + e + (k.theta[i] - th0 - e) * p.acc_d[i];
-        if !(v1.abs() <= 1.0) && diverged.is_none() {
+        if flags & F_ACC != 0 {
+            let e = p.acc_rel[i] * (v1 - p.e_rest[i]);
+            let th0 = p.theta0[i];
+            k.theta[i] = th0 + e + (k.theta[i] - th0 - e) * p.acc_d[i];
+        }
+        if (v1.is_nan() || v1.abs() > 1.0) && diverged.is_none() {
             diverged = Some((i as u32, v1));
         }
         let mut out = v1;

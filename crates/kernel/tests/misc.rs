@@ -375,7 +375,8 @@ fn bad_specs_are_refused_with_the_place() {
         s
     };
     assert!(Kernel::new(&good).is_ok());
-    let cases: Vec<(Box<dyn Fn(&mut NetworkSpec)>, Entity, &str)> = vec![
+    type Mutation = Box<dyn Fn(&mut NetworkSpec)>;
+    let cases: Vec<(Mutation, Entity, &str)> = vec![
         (Box::new(|s| s.dt = 0.0), Entity::Network, "dt"),
         (Box::new(|s| s.neurons[1].c = -1.0), Entity::Neuron(1), "c"),
         (

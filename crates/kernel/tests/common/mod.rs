@@ -3,7 +3,7 @@
 
 use spinal_kernel::*;
 
-pub fn net(dt: f64) -> NetworkSpec {
+pub(crate) fn net(dt: f64) -> NetworkSpec {
     NetworkSpec {
         dt,
         seed: 1,
@@ -18,13 +18,13 @@ pub fn net(dt: f64) -> NetworkSpec {
 }
 
 /// A neuron that never spikes, at rest.
-pub fn passive(c: f64, g: f64, e: f64) -> NeuronSpec {
+pub(crate) fn passive(c: f64, g: f64, e: f64) -> NeuronSpec {
     let mut n = NeuronSpec::lif(c, g, e, e, 1.0, 0.0);
     n.spiking = false;
     n
 }
 
-pub fn rel(a: f64, b: f64) -> f64 {
+pub(crate) fn rel(a: f64, b: f64) -> f64 {
     if a == b {
         0.0
     } else {
