@@ -39,31 +39,51 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
     } else {
         None
     };
+    // Local slices: the compiler then knows that stores to one array cannot change another
+    // array's base pointer or length, and keeps them in registers.
+    let (v, v_out, theta, ref_cnt, pool) = (
+        &mut k.v[..n],
+        &mut k.v_out[..n],
+        &mut k.theta[..n],
+        &mut k.ref_cnt[..n],
+        &mut k.pool[..nk * n],
+    );
+    let (ex_g, ex_j, j_base) = (&k.ex_g[..n], &k.ex_j[..n], &k.j_base[..n]);
+    let cls = &k.cls;
+    let (vd_max, vd_th, vd_inv, cg, cj, decay) = (
+        &cls.vd_max[..nk],
+        &cls.vd_th[..nk],
+        &cls.vd_inv[..nk],
+        &cls.cg[..nk],
+        &cls.cj[..nk],
+        &cls.decay[..nk],
+    );
+    let rng = &mut k.rng;
+    let spikes = &mut k.spikes;
     for i in 0..n {
-        let v0 = k.v[i];
-        let mut gt = p.g_leak[i] + k.ex_g[i];
-        let mut jt = k.j_base[i] + k.ex_j[i];
+        let v0 = v[i];
+        let mut gt = p.g_leak[i] + ex_g[i];
+        let mut jt = j_base[i] + ex_j[i];
         for c in 0..nk {
             let q = c * n + i;
-            let g = k.pool[q];
-            let f =
-                1.0 + k.cls.vd_max[c] * ((v0 - k.cls.vd_th[c]) * k.cls.vd_inv[c]).clamp(0.0, 1.0);
+            let g = pool[q];
+            let f = 1.0 + vd_max[c] * ((v0 - vd_th[c]) * vd_inv[c]).clamp(0.0, 1.0);
             let ge = g * f;
-            gt += ge * k.cls.cg[c];
-            jt += ge * k.cls.cj[c];
+            gt += ge * cg[c];
+            jt += ge * cj[c];
             let arrive = match ring.as_deref_mut() {
                 Some(r) => std::mem::take(&mut r[q]),
                 None => 0.0,
             };
-            k.pool[q] = g * k.cls.decay[c] + arrive;
+            pool[q] = g * decay[c] + arrive;
         }
         let flags = p.flags[i];
         if flags & F_NOISE_WHITE != 0 {
-            jt += p.noise_amp[i] * k.rng.normal();
+            jt += p.noise_amp[i] * rng.normal();
         }
-        let refractory = k.ref_cnt[i] > 0;
+        let refractory = ref_cnt[i] > 0;
         if refractory {
-            k.ref_cnt[i] -= 1;
+            ref_cnt[i] -= 1;
         }
         let mut v1 = if refractory && flags & F_RESET != 0 {
             p.v_reset[i]
@@ -78,29 +98,29 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
             };
             let mut v1 = v_inf + (v0 - v_inf) * d;
             if flags & F_NOISE_UNIFORM != 0 {
-                v1 += p.noise_amp[i] * (k.rng.uniform() - 0.5);
+                v1 += p.noise_amp[i] * (rng.uniform() - 0.5);
             }
             v1
         };
         if flags & F_ACC != 0 {
             let e = p.acc_rel[i] * (v1 - p.e_rest[i]);
             let th0 = p.theta0[i];
-            k.theta[i] = th0 + e + (k.theta[i] - th0 - e) * p.acc_d[i];
+            theta[i] = th0 + e + (theta[i] - th0 - e) * p.acc_d[i];
         }
         if (v1.is_nan() || v1.abs() > 1.0) && diverged.is_none() {
             diverged = Some((i as u32, v1));
         }
         let mut out = v1;
-        if flags & F_SPIKING != 0 && !refractory && v1 >= k.theta[i] {
-            k.spikes.push(NeuronId(i as u32));
-            k.ref_cnt[i] = p.ref_steps[i];
+        if flags & F_SPIKING != 0 && !refractory && v1 >= theta[i] {
+            spikes.push(NeuronId(i as u32));
+            ref_cnt[i] = p.ref_steps[i];
             if flags & F_RESET != 0 {
                 v1 = p.v_reset[i];
             }
             out = p.v_peak[i];
         }
-        k.v[i] = v1;
-        k.v_out[i] = out;
+        v[i] = v1;
+        v_out[i] = out;
     }
 
     // 5. Deliver this step's spikes: increments into the pools (delay 0) or the rings.
