@@ -6,7 +6,7 @@
     set / potentials read every step (what a closed-loop controller does).
 (b) throughput: 10 000 LIF × 100 synapses, ~30 Hz, 2 s of network time: neuron-updates per
     second for spinal, Brian2 C++ standalone (build time apart), Brian2 runtime (Cython) and
-    NEST; then 100 000 neurons once each (0.5 s), and 1 000 000 for spinal alone (0.1 s) if
+    NEST; then 100 000 neurons once each (0.5 s), and 1 000 000 for spinal alone (0.05 s) if
     memory allows.
 
 Every simulator runs in a process of its own; repetitions are interleaved round-robin so that
@@ -444,7 +444,7 @@ def main():
         "t10k": lambda t: throughput(t, 10000, 100, 2.0, a.reps, False, all4),
         "t10k_cond": lambda t: throughput(t, 10000, 100, 2.0, a.reps, True, all4),
         "t100k": lambda t: throughput(t, 100000, 100, 0.5, 1, False, all4),
-        "t1m": lambda t: throughput(t, 1000000, 100, 0.1, 1, False, ["spinal"]),
+        "t1m": lambda t: throughput(t, 1000000, 100, 0.05, 1, False, ["spinal"]),
     }
     if a.quick:
         plan = {"controller": lambda t: controller_size(t, 1, 20000),

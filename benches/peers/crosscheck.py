@@ -247,8 +247,8 @@ def main():
         path.write_text(json.dumps(out, indent=1) + "\n")
     rj = HERE / "results.json"
     if default and rj.exists():
-        import compare
-        (HERE / "RESULTS.md").write_text(compare.markdown(json.loads(rj.read_text())) + "\n")
+        import compare as comparison
+        (HERE / "RESULTS.md").write_text(comparison.markdown(json.loads(rj.read_text())) + "\n")
     return 0 if all(r["ok"] for r in results.values()) else 1
 
 
