@@ -63,14 +63,23 @@ fn half_center_writes_every_output_and_both_neurons_fire() {
     }
 
     let spikes = read_spikes(&out.join("spikes.csv"));
-    assert!(spikes.windows(2).all(|w| w[0].0 <= w[1].0), "spikes not in time order");
+    assert!(
+        spikes.windows(2).all(|w| w[0].0 <= w[1].0),
+        "spikes not in time order"
+    );
     assert!(spikes.iter().all(|(t, _)| *t > 0.0 && *t <= 2.0 + 1e-9));
     let mut counts: BTreeMap<String, u64> = BTreeMap::new();
     for (_, n) in &spikes {
         *counts.entry(n.clone()).or_default() += 1;
     }
-    assert!(counts.get("a").copied().unwrap_or(0) > 0, "a never fired: {counts:?}");
-    assert!(counts.get("b").copied().unwrap_or(0) > 0, "b never fired: {counts:?}");
+    assert!(
+        counts.get("a").copied().unwrap_or(0) > 0,
+        "a never fired: {counts:?}"
+    );
+    assert!(
+        counts.get("b").copied().unwrap_or(0) > 0,
+        "b never fired: {counts:?}"
+    );
 
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.join("summary.json")).expect("summary.json reads"),
@@ -89,14 +98,16 @@ fn half_center_writes_every_output_and_both_neurons_fire() {
         let rate = n["rate_hz"].as_f64().expect("rate_hz");
         assert!((rate - c as f64 / 2.0).abs() < 1e-9, "{name}: {rate}");
     }
-    assert_eq!(
-        summary["spike_count"].as_u64(),
-        Some(spikes.len() as u64)
-    );
+    assert_eq!(summary["spike_count"].as_u64(), Some(spikes.len() as u64));
 
     // voltages.csv: time and one column per neuron, every millisecond from 0 to 2 s.
     let mut rdr = csv::Reader::from_path(out.join("voltages.csv")).expect("voltages.csv");
-    let h: Vec<String> = rdr.headers().expect("header").iter().map(str::to_owned).collect();
+    let h: Vec<String> = rdr
+        .headers()
+        .expect("header")
+        .iter()
+        .map(str::to_owned)
+        .collect();
     assert_eq!(h, vec!["time_s", "a", "b"]);
     let rows: Vec<Vec<f64>> = rdr
         .records()
@@ -113,7 +124,10 @@ fn half_center_writes_every_output_and_both_neurons_fire() {
     // The initial potentials of the source (-55 mV and -60 mV).
     assert!((rows[0][1] + 0.055).abs() < 1e-12, "{}", rows[0][1]);
     assert!((rows[0][2] + 0.060).abs() < 1e-12, "{}", rows[0][2]);
-    assert!(rows.iter().flat_map(|r| &r[1..]).all(|v| (-0.1..0.1).contains(v)));
+    assert!(rows
+        .iter()
+        .flat_map(|r| &r[1..])
+        .all(|v| (-0.1..0.1).contains(v)));
 
     for f in ["raster.svg", "potentials.svg"] {
         let text = std::fs::read_to_string(out.join(f)).expect("svg reads");
@@ -125,7 +139,10 @@ fn half_center_writes_every_output_and_both_neurons_fire() {
             .filter_map(|n| n.text())
             .collect();
         assert!(labels.contains(&"time (s)"), "{f}: {labels:?}");
-        assert!(labels.contains(&"a") && labels.contains(&"b"), "{f}: {labels:?}");
+        assert!(
+            labels.contains(&"a") && labels.contains(&"b"),
+            "{f}: {labels:?}"
+        );
     }
 }
 
@@ -245,5 +262,8 @@ fn unknown_input_is_refused() {
     ]);
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
-    assert!(err.contains("`nosuch`") && err.contains("`foot_contact`"), "{err}");
+    assert!(
+        err.contains("`nosuch`") && err.contains("`foot_contact`"),
+        "{err}"
+    );
 }

@@ -16,7 +16,9 @@
 //! names the neuron and the time) or a file that cannot be written.
 
 use super::{report_diagnostics, write_atomic};
-use crate::report::{potentials_svg, raster_svg, PotentialPanel, Potentials, Raster, Spike, VoltageRow};
+use crate::report::{
+    potentials_svg, raster_svg, PotentialPanel, Potentials, Raster, Spike, VoltageRow,
+};
 use crate::Front;
 use serde_json::{json, Map, Value};
 use spinal_kernel::{InputId, Kernel, NeuronId};
@@ -98,7 +100,10 @@ fn run_inner(a: &Args) -> Result<(), String> {
     let inputs = parse_inputs(&a.inputs, &compiled.inputs)?;
     let dt = compiled.spec.dt;
     if !(a.sample.is_finite() && a.sample > 0.0) {
-        return Err(format!("--sample {}: must be a positive number of seconds", a.sample));
+        return Err(format!(
+            "--sample {}: must be a positive number of seconds",
+            a.sample
+        ));
     }
     let sample_every = ((a.sample / dt).round() as u64).max(1);
 
@@ -117,14 +122,21 @@ fn run_inner(a: &Args) -> Result<(), String> {
             "voltages.csv would hold {values} values (more than {MAX_VOLTAGE_VALUES}): record fewer neurons (--record) or sample less often (--sample)"
         ));
     }
-    let rec = record(&mut kernel, steps, sample_every, &recorded, a.quiet, duration)
-        .map_err(|(neuron, time_s, v)| {
-            let name = names.get(neuron.index()).map_or("?", String::as_str);
-            format!(
-                "{}: neuron `{name}` diverged at t = {time_s:.6} s (v = {v} V); no output written",
-                a.file.display()
-            )
-        })?;
+    let rec = record(
+        &mut kernel,
+        steps,
+        sample_every,
+        &recorded,
+        a.quiet,
+        duration,
+    )
+    .map_err(|(neuron, time_s, v)| {
+        let name = names.get(neuron.index()).map_or("?", String::as_str);
+        format!(
+            "{}: neuron `{name}` diverged at t = {time_s:.6} s (v = {v} V); no output written",
+            a.file.display()
+        )
+    })?;
 
     // Everything is rendered before the first file is written, so a failure leaves none.
     let duration_s = steps as f64 * dt;
@@ -211,7 +223,10 @@ fn parse_inputs(
             return Err(if sensors.is_empty() {
                 format!("--input {g}: the network reads no sensor")
             } else {
-                format!("--input {g}: the network reads no sensor `{name}`; it reads: {}", list(&sensors))
+                format!(
+                    "--input {g}: the network reads no sensor `{name}`; it reads: {}",
+                    list(&sensors)
+                )
             });
         }
         match out.iter_mut().find(|(n, _, _)| n == name) {
@@ -226,7 +241,12 @@ fn parse_inputs(
 /// Names for a message, shortened past a screenful.
 fn list(names: &[String]) -> String {
     const MAX: usize = 40;
-    let mut s = names.iter().take(MAX).map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ");
+    let mut s = names
+        .iter()
+        .take(MAX)
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ");
     if names.len() > MAX {
         let _ = write!(s, " and {} more", names.len() - MAX);
     }
@@ -272,8 +292,10 @@ fn record(
     } else {
         let b = indicatif::ProgressBar::new(steps);
         b.set_style(
-            indicatif::ProgressStyle::with_template("sim [{bar:30}] {percent}% ({elapsed}, {eta} left)")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            indicatif::ProgressStyle::with_template(
+                "sim [{bar:30}] {percent}% ({elapsed}, {eta} left)",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         b
     };
@@ -350,7 +372,11 @@ fn voltages_csv(rec: &Recording, recorded: &[NeuronId], names: &[String], dt: f6
         row.clear();
         row.push(format!("{:.dec$}", time_of(s, dt)));
         // 0.1 µV resolution: far below anything a neuron model distinguishes.
-        row.extend(rec.samples[i * nr..(i + 1) * nr].iter().map(|v| format!("{v:.7}")));
+        row.extend(
+            rec.samples[i * nr..(i + 1) * nr]
+                .iter()
+                .map(|v| format!("{v:.7}")),
+        );
         let _ = w.write_record(&row);
     }
     String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()
@@ -465,7 +491,11 @@ fn potentials_figure(
         let mut v = Vec::with_capacity(2 * nb);
         for b in 0..nb {
             let [lo, hi] = rec.plot[b * nr + k];
-            let (first, second) = if lo.0 <= hi.0 { (lo.1, hi.1) } else { (hi.1, lo.1) };
+            let (first, second) = if lo.0 <= hi.0 {
+                (lo.1, hi.1)
+            } else {
+                (hi.1, lo.1)
+            };
             // An empty bucket (none when buckets ≤ steps + 1) leaves a gap.
             let ok = |x: f64| if x.is_finite() { x } else { f64::NAN };
             v.push(ok(first));

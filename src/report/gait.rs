@@ -192,7 +192,13 @@ pub fn joint_angles_svg(
     let height = TOP + PANEL_H + 70.0;
     let mut svg = Svg::new(WIDTH, height);
     svg.title(LEFT, 22.0, Anchor::Start, title);
-    legend(&mut svg, WIDTH - 330.0, 16.0, model.is_some(), reference.is_some());
+    legend(
+        &mut svg,
+        WIDTH - 330.0,
+        16.0,
+        model.is_some(),
+        reference.is_some(),
+    );
 
     type Pick = fn(&GaitCycle) -> &Band;
     let joints: [(&str, &str, Pick); 3] = [
@@ -233,7 +239,13 @@ pub fn joint_angles_svg(
         );
         if let Some(r) = reference {
             let b = pick(r);
-            svg.path(&frame.band(&r.pct, &b.lo, &b.hi), "none", 0.0, "#bbbbbb", 0.5);
+            svg.path(
+                &frame.band(&r.pct, &b.lo, &b.hi),
+                "none",
+                0.0,
+                "#bbbbbb",
+                0.5,
+            );
             let d = frame.polyline(&r.pct, &b.mean);
             svg.raw(&format!(
                 "<path d=\"{d}\" stroke=\"{HUMAN}\" stroke-width=\"1.5\" fill=\"none\" stroke-dasharray=\"5 3\"/>\n"

@@ -66,11 +66,7 @@ pub fn report_html(page: &ReportPage<'_>) -> String {
         out.push_str("\n</figure>\n");
     }
     for f in page.figures {
-        let _ = writeln!(
-            out,
-            "<figure>\n<figcaption>{}</figcaption>",
-            esc(f.caption)
-        );
+        let _ = writeln!(out, "<figure>\n<figcaption>{}</figcaption>", esc(f.caption));
         out.push_str(strip_prolog(f.svg));
         out.push_str("\n</figure>\n");
     }

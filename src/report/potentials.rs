@@ -72,7 +72,14 @@ pub fn potentials_svg(p: &Potentials<'_>) -> String {
     for panel in &p.panels {
         if !panel.title.is_empty() {
             svg.text(30.0, y + 15.0, Anchor::Start, 12.0, panel.title);
-            svg.line(LEFT, y + PANEL_TITLE_H - 4.0, LEFT + plot_w, y + PANEL_TITLE_H - 4.0, "#999999", 0.5);
+            svg.line(
+                LEFT,
+                y + PANEL_TITLE_H - 4.0,
+                LEFT + plot_w,
+                y + PANEL_TITLE_H - 4.0,
+                "#999999",
+                0.5,
+            );
             y += PANEL_TITLE_H;
         }
         for row in &panel.rows {
@@ -92,7 +99,13 @@ pub fn potentials_svg(p: &Potentials<'_>) -> String {
             let stroke = PALETTE[colour % PALETTE.len()];
             colour += 1;
             // Row label and its scale: the lowest and highest potential in mV.
-            svg.text(LEFT - 60.0, y + ROW_H / 2.0 + 4.0, Anchor::End, 11.0, row.name);
+            svg.text(
+                LEFT - 60.0,
+                y + ROW_H / 2.0 + 4.0,
+                Anchor::End,
+                11.0,
+                row.name,
+            );
             for tv in [lo, hi] {
                 let py = frame.y.at(tv);
                 svg.line(LEFT - 3.0, py, LEFT, py, "#000000", 1.0);
@@ -115,7 +128,14 @@ pub fn potentials_svg(p: &Potentials<'_>) -> String {
 
     // A shared time axis below the last row, and the event marks through every row.
     let axis = Frame::new(LEFT, TOP, plot_w, y - TOP - ROW_GAP, (t0, t1), (0.0, 1.0));
-    svg.line(LEFT, axis.bottom(), LEFT + plot_w, axis.bottom(), "#000000", 1.0);
+    svg.line(
+        LEFT,
+        axis.bottom(),
+        LEFT + plot_w,
+        axis.bottom(),
+        "#000000",
+        1.0,
+    );
     axis.x_axis(&mut svg, "time (s)", true);
     for (t, label) in p.marks {
         if *t >= t0 && *t <= t1 {

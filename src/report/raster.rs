@@ -52,9 +52,22 @@ pub fn raster_svg(r: &Raster<'_>) -> String {
     for (i, name) in r.names.iter().enumerate() {
         let y_mid = TOP + (i as f64 + 0.5) * row_h;
         if i % 2 == 1 {
-            svg.rect(LEFT, TOP + i as f64 * row_h, frame.width, row_h, "#f4f4f4", "none");
+            svg.rect(
+                LEFT,
+                TOP + i as f64 * row_h,
+                frame.width,
+                row_h,
+                "#f4f4f4",
+                "none",
+            );
         }
-        svg.text(LEFT - 6.0, y_mid + label_size * 0.35, Anchor::End, label_size, name);
+        svg.text(
+            LEFT - 6.0,
+            y_mid + label_size * 0.35,
+            Anchor::End,
+            label_size,
+            name,
+        );
     }
     svg.text_vertical(16.0, TOP + plot_h / 2.0, 12.0, "neuron");
 

@@ -204,7 +204,11 @@ pub fn load_gait_reference() -> Result<Option<GaitCycle>, String> {
 /// at `100 k / n` % of the cycle; when there is no whole cycle, `n` frames evenly spread over
 /// the run. `poses` must be in time order.
 #[must_use]
-pub fn cycle_frames(poses: &[spinal_body::Pose], strikes: &[f64], n: usize) -> Vec<spinal_body::Pose> {
+pub fn cycle_frames(
+    poses: &[spinal_body::Pose],
+    strikes: &[f64],
+    n: usize,
+) -> Vec<spinal_body::Pose> {
     if poses.is_empty() || n == 0 {
         return Vec::new();
     }
@@ -229,7 +233,9 @@ pub fn cycle_frames(poses: &[spinal_body::Pose], strikes: &[f64], n: usize) -> V
             .collect(),
         m => {
             let (a, b) = (whole[m - 2], whole[m - 1]);
-            (0..n).map(|k| at(a + (b - a) * k as f64 / n as f64)).collect()
+            (0..n)
+                .map(|k| at(a + (b - a) * k as f64 / n as f64))
+                .collect()
         }
     }
 }

@@ -316,7 +316,14 @@ impl Frame {
 
     /// The border of the frame.
     pub(crate) fn border(&self, svg: &mut Svg) {
-        svg.rect(self.left, self.top, self.width, self.height, "none", "#000000");
+        svg.rect(
+            self.left,
+            self.top,
+            self.width,
+            self.height,
+            "none",
+            "#000000",
+        );
     }
 
     /// Ticks and labels along the bottom edge, and the axis title below them. With
@@ -365,12 +372,7 @@ impl Frame {
             );
         }
         if !title.is_empty() {
-            svg.text_vertical(
-                self.left - 42.0,
-                self.top + self.height / 2.0,
-                12.0,
-                title,
-            );
+            svg.text_vertical(self.left - 42.0, self.top + self.height / 2.0, 12.0, title);
         }
     }
 

@@ -19,7 +19,11 @@ fn count(doc: &roxmltree::Document<'_>, tag: &str) -> usize {
 }
 
 fn names() -> Vec<String> {
-    vec!["rg[R]".to_owned(), "a<&>b".to_owned(), "hip[R].ext".to_owned()]
+    vec![
+        "rg[R]".to_owned(),
+        "a<&>b".to_owned(),
+        "hip[R].ext".to_owned(),
+    ]
 }
 
 fn raster_data() -> Vec<Spike> {
@@ -46,11 +50,21 @@ fn raster_is_valid_deterministic_and_labelled() {
     let doc = parse(&a);
     assert_eq!(doc.root_element().tag_name().name(), "svg");
     let t = texts(&doc);
-    for want in ["time (s)", "neuron", "rg[R]", "a<&>b", "hip[R].ext", "spikes"] {
+    for want in [
+        "time (s)",
+        "neuron",
+        "rg[R]",
+        "a<&>b",
+        "hip[R].ext",
+        "spikes",
+    ] {
         assert!(t.iter().any(|x| x == want), "missing label {want}: {t:?}");
     }
     // Tick labels along the time axis from 0 to 3 s.
-    assert!(t.iter().any(|x| x == "0.0") && t.iter().any(|x| x == "3.0"), "{t:?}");
+    assert!(
+        t.iter().any(|x| x == "0.0") && t.iter().any(|x| x == "3.0"),
+        "{t:?}"
+    );
     // One spike path per row, with one tick per spike.
     let ticks: usize = doc
         .descendants()
@@ -65,10 +79,22 @@ fn raster_is_valid_deterministic_and_labelled() {
 fn raster_drops_spikes_outside_rows_or_window() {
     let n = names();
     let s = [
-        Spike { time_s: 0.5, row: 0 },
-        Spike { time_s: 0.5, row: 7 },
-        Spike { time_s: 9.0, row: 1 },
-        Spike { time_s: f64::NAN, row: 1 },
+        Spike {
+            time_s: 0.5,
+            row: 0,
+        },
+        Spike {
+            time_s: 0.5,
+            row: 7,
+        },
+        Spike {
+            time_s: 9.0,
+            row: 1,
+        },
+        Spike {
+            time_s: f64::NAN,
+            row: 1,
+        },
     ];
     let svg = raster_svg(&Raster {
         title: "",
@@ -255,13 +281,15 @@ fn the_shared_reference_parses_when_present() {
     let r = parse_gait_reference(&text).expect("the normative table parses");
     assert_eq!(r.pct.len(), 101);
     // Its README: knee swing peak about 63° at 72 %.
-    let (k, peak) = r
-        .knee
-        .mean
-        .iter()
-        .enumerate()
-        .fold((0, f64::MIN), |b, (i, v)| if *v > b.1 { (i, *v) } else { b });
-    assert!((60.0..66.0).contains(&peak) && (68..76).contains(&k), "{k} {peak}");
+    let (k, peak) =
+        r.knee.mean.iter().enumerate().fold(
+            (0, f64::MIN),
+            |b, (i, v)| if *v > b.1 { (i, *v) } else { b },
+        );
+    assert!(
+        (60.0..66.0).contains(&peak) && (68..76).contains(&k),
+        "{k} {peak}"
+    );
     assert!(r.vgrf.is_some());
 }
 
@@ -282,12 +310,19 @@ fn cycle_band_averages_whole_cycles() {
     let y2: Vec<f64> = t
         .iter()
         .map(|x| {
-            let amp = if (x.floor() as i64) % 2 == 0 { 8.0 } else { 12.0 };
+            let amp = if (x.floor() as i64) % 2 == 0 {
+                8.0
+            } else {
+                12.0
+            };
             amp * (x * std::f64::consts::TAU).sin()
         })
         .collect();
     let b = cycle_band(&t, &y2, &[0.0, 1.0, 2.0], 101).expect("cycles");
-    assert!((b.mean[25] - 10.0).abs() < 1e-2 && (b.hi[25] - 12.0).abs() < 1e-2, "{b:?}");
+    assert!(
+        (b.mean[25] - 10.0).abs() < 1e-2 && (b.hi[25] - 12.0).abs() < 1e-2,
+        "{b:?}"
+    );
     assert!(cycle_band(&t, &y, &[4.5], 101).is_none());
     assert!(cycle_band(&t, &y, &[], 101).is_none());
 }
@@ -298,7 +333,10 @@ fn joint_angles_are_valid_deterministic_and_labelled() {
     let mut model = synthetic_reference();
     model.hip.mean.iter_mut().for_each(|v| *v += 3.0);
     let a = joint_angles_svg("Fig. 3b", Some(&model), Some(&reference));
-    assert_eq!(a, joint_angles_svg("Fig. 3b", Some(&model), Some(&reference)));
+    assert_eq!(
+        a,
+        joint_angles_svg("Fig. 3b", Some(&model), Some(&reference))
+    );
     let doc = parse(&a);
     let t = texts(&doc);
     for want in [
@@ -319,10 +357,15 @@ fn joint_angles_are_valid_deterministic_and_labelled() {
     assert!(count(&doc, "path") >= 12, "{}", count(&doc, "path"));
     // Either side alone still draws.
     let only_ref = joint_angles_svg("", None, Some(&reference));
-    assert!(!texts(&parse(&only_ref)).iter().any(|x| x == "model mean ± SD"));
+    assert!(!texts(&parse(&only_ref))
+        .iter()
+        .any(|x| x == "model mean ± SD"));
     let nothing = joint_angles_svg("", None, None);
     assert_eq!(
-        texts(&parse(&nothing)).iter().filter(|x| *x == "no data").count(),
+        texts(&parse(&nothing))
+            .iter()
+            .filter(|x| *x == "no data")
+            .count(),
         3
     );
 }
@@ -368,7 +411,8 @@ fn report_page_is_self_contained() {
         "terrain": "flat <x>",
     });
     let fig = joint_angles_svg("", None, Some(&synthetic_reference()));
-    let anim = "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\"><animate/></svg>";
+    let anim =
+        "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\"><animate/></svg>";
     let page = ReportPage {
         title: "biped.snn on flat",
         subtitle: "spinal run",
