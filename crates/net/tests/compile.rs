@@ -30,8 +30,10 @@ fn bindings_compile_to_a_spec_the_kernel_accepts() {
     assert_eq!(k.outputs.len(), 12);
     assert_eq!(k.inputs[0].0, "heel_contact[L]");
     assert_eq!(k.outputs[0].0, "ankle_dorsiflexor[L]");
-    assert!(k.output_transfers[0].is_some());
-    assert!(k.output_transfers[1].is_none());
+    // Sorted by muscle: both dorsiflexors (with a sigmoid) come first.
+    assert!(k.output_transfers[0].is_some() && k.output_transfers[1].is_some());
+    assert_eq!(k.outputs[2].0, "ankle_plantarflexor[L]");
+    assert!(k.output_transfers[2].is_none());
     let paths: Vec<&str> = k.tunables.iter().map(|t| t.path.as_str()).collect();
     assert_eq!(
         paths,
@@ -70,12 +72,25 @@ fn tuned_values_reach_every_use() {
         (drive(&k1, "knee[L].ext") - 12e-9).abs() < 1e-18,
         "other joints keep their drive"
     );
-    let g: Vec<f64> = k1.spec.spiking.iter().map(|s| s.g_max).collect();
-    assert_eq!(
-        g.iter().filter(|v| (**v - 1e-6).abs() < 1e-18).count(),
-        2,
-        "{g:?}"
-    );
+    let hip_to_ankle = |k: &spinal_net::CompiledKernel| -> Vec<f64> {
+        k.spec
+            .spiking
+            .iter()
+            .filter(|s| {
+                let (a, b) = (
+                    &k.neuron_names[s.pre.index()],
+                    &k.neuron_names[s.post.index()],
+                );
+                a.starts_with("hip[")
+                    && a.ends_with(".flx")
+                    && b.starts_with("ankle[")
+                    && b.ends_with(".flx")
+            })
+            .map(|s| s.g_max)
+            .collect()
+    };
+    assert_eq!(hip_to_ankle(&k0), [0.5e-6, 0.5e-6]);
+    assert_eq!(hip_to_ankle(&k1), [1e-6, 1e-6]);
     assert!(matches!(
         compile_with(checked, &[1.0]),
         Err(TuneError::Length { .. })

@@ -13,7 +13,7 @@ synapse inh : spiking { E_syn = -80 mV  g_max = 2 nS  tau = 10 ms  delay = 1 ms 
 /// `n` neurons in blocks of `k`, each neuron connected to all `k` of its block (every fifth
 /// neuron inhibitory): a module of `k` neurons and `k * k` connections, instantiated
 /// `n / k` times. Small text, `n * k` synapses after expansion.
-pub fn modular(n: usize, k: usize) -> String {
+pub(crate) fn modular(n: usize, k: usize) -> String {
     let mut s = String::from(HEADER);
     s.push_str("module blk() {\n");
     for i in 0..k {
@@ -38,7 +38,7 @@ pub fn modular(n: usize, k: usize) -> String {
 
 /// `n` neurons, each with `k` outgoing connections to pseudo-random targets, all written
 /// out: `n * k` connection lines.
-pub fn explicit(n: usize, k: usize) -> String {
+pub(crate) fn explicit(n: usize, k: usize) -> String {
     let mut s = String::from(HEADER);
     for i in 0..n {
         let _ = writeln!(s, "neuron n{i} : cell");

@@ -47,10 +47,11 @@ pub fn check(net: Network) -> Result<CheckedNetwork, Diagnostics> {
     let mut e = Emitter::new(&net);
     ranges::check(&net, &mut e);
     timing::check(&net, &mut e);
-    sign::check(&net, &mut e);
     body::check(&net, &mut e);
-    // Connectivity is meaningless when lowering dropped entities: it would only cascade.
+    // After lowering errors some values are defaults and some entities are missing:
+    // signs and connectivity would only report consequences of those errors.
     if !net.had_errors {
+        sign::check(&net, &mut e);
         reach::check(&net, &mut e);
     }
     let diags = e.finish();

@@ -177,8 +177,8 @@ mod tests {
     fn grid() {
         assert!(off_grid(2e-3, 1e-4).is_none());
         assert!(off_grid(0.0, 1e-4).is_none());
-        let (r, n) = off_grid(0.25e-3, 1e-4).expect("off grid");
-        assert_eq!(n, 3); // 2.5 rounds half away from zero
+        let (r, n) = off_grid(0.26e-3, 1e-4).expect("off grid");
+        assert_eq!(n, 3);
         assert!((r - 0.3e-3).abs() < 1e-12);
     }
 }

@@ -21,6 +21,8 @@ impl Ty {
     pub(crate) fn unit(self) -> String {
         match self {
             Ty::Q(d) if d.is_dimensionless() => String::new(),
+            // Sigmoid slopes: `/V` reads better than the base-unit product.
+            Ty::Q(d) if d == Dim::VOLTAGE.powi(-1) => "/V".to_string(),
             Ty::Q(d) => d.si_symbol(),
             Ty::Flag => String::new(),
         }

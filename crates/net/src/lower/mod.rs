@@ -148,6 +148,11 @@ pub(crate) struct Lowerer<'a> {
     envs: Vec<Env<'a>>,
     pending: Vec<(Pending<'a>, u32)>,
     sensor_kinds: HashMap<String, SensorKind>,
+    /// Scratch space for flattened names.
+    buf: String,
+    /// Flattening a body name (sensor, muscle): its literal indices are the body's
+    /// (`heel_contact[L]`), checked against the body, not against the index sets.
+    body_name: bool,
 }
 
 impl<'a> Lowerer<'a> {
@@ -188,6 +193,8 @@ impl<'a> Lowerer<'a> {
             envs: Vec::new(),
             pending: Vec::new(),
             sensor_kinds: HashMap::new(),
+            buf: String::new(),
+            body_name: false,
         }
     }
 
@@ -1088,7 +1095,7 @@ impl<'a> Lowerer<'a> {
     fn index_value(&mut self, ix: &ast::IndexExpr, env: u32) -> Option<String> {
         match &ix.kind {
             IndexKind::Literal(id) => {
-                if self.elements.contains(id.name.as_str()) {
+                if self.body_name || self.elements.contains(id.name.as_str()) {
                     Some(id.name.clone())
                 } else {
                     let mut d = Diagnostic::new(
@@ -1363,6 +1370,7 @@ impl<'a> Lowerer<'a> {
                 {
                     args.push((mp.name.name.clone(), v));
                 } else if let Some(diag) = self.diags.pop() {
+                    args.push((mp.name.name.clone(), Val::Poison(a.value.span)));
                     let diag = diag.with_secondary(mp.span, "parameter declared here");
                     self.diag_in(diag, env);
                 }
@@ -1387,6 +1395,7 @@ impl<'a> Lowerer<'a> {
                     }
                 }
                 None => {
+                    args.push((mp.name.name.clone(), Val::Poison(mp.span)));
                     self.diag_in(
                         Diagnostic::new(
                             Code::MODULE_ARGS,
@@ -1428,25 +1437,53 @@ impl<'a> Lowerer<'a> {
 
     /// The flattened name of a path (`prefixed`: relative to the current instance).
     fn flatten(&mut self, path: &Path, env: u32, prefixed: bool) -> Option<String> {
-        let mut out = if prefixed {
-            self.envs[env as usize].prefix.clone()
-        } else {
-            String::new()
-        };
+        let mut out = String::new();
+        self.flatten_into(path, env, prefixed, &mut out)
+            .then_some(out)
+    }
+
+    /// Writes the flattened name of `path` into `out` (cleared first); `false` after
+    /// reporting a bad index.
+    fn flatten_into(&mut self, path: &Path, env: u32, prefixed: bool, out: &mut String) -> bool {
+        out.clear();
+        if prefixed {
+            out.push_str(&self.envs[env as usize].prefix);
+        }
+        self.body_name = !prefixed;
+        let mut ok = true;
         for (i, seg) in path.segments.iter().enumerate() {
             if i > 0 {
                 out.push('.');
             }
-            if !self.indexed(&seg.name.name, seg.index.as_ref(), env, &mut out) {
-                return None;
+            if !self.indexed(&seg.name.name, seg.index.as_ref(), env, out) {
+                ok = false;
+                break;
             }
         }
-        Some(out)
+        self.body_name = false;
+        ok
     }
 
     #[allow(clippy::iter_over_hash_type)] // the suggestion does not depend on the order
     fn resolve_neuron(&mut self, path: &Path, env: u32) -> Option<NeuronId> {
-        let name = self.flatten(path, env, true)?;
+        // The common case (a declared neuron) allocates nothing: one reused buffer.
+        let mut buf = std::mem::take(&mut self.buf);
+        let ok = self.flatten_into(path, env, true, &mut buf);
+        let found = if ok {
+            self.names.get(buf.as_str()).copied()
+        } else {
+            None
+        };
+        if let Some(Entity::Neuron(id)) = found {
+            self.buf = buf;
+            return Some(id);
+        }
+        if !ok {
+            self.buf = buf;
+            return None;
+        }
+        let name = buf.clone();
+        self.buf = buf;
         match self.names.get(&name) {
             Some(Entity::Neuron(id)) => Some(*id),
             Some(Entity::Instance(decl)) => {

@@ -27,12 +27,18 @@ pub(crate) enum Val {
         tau: Box<Val>,
         span: Span,
     },
+    /// A module argument that was missing or wrong (already reported): uses of it stay
+    /// silent instead of cascading.
+    Poison(Span),
 }
 
 impl Val {
     pub(crate) fn span(&self) -> Span {
         match self {
-            Val::Q { span, .. } | Val::Bool(_, span) | Val::Stp { span, .. } => *span,
+            Val::Q { span, .. }
+            | Val::Bool(_, span)
+            | Val::Stp { span, .. }
+            | Val::Poison(span) => *span,
         }
     }
 
@@ -42,6 +48,7 @@ impl Val {
             Val::Q { dim, .. } => dim.describe(),
             Val::Bool(..) => "true or false".to_string(),
             Val::Stp { .. } => "a plasticity rule".to_string(),
+            Val::Poison(_) => "an invalid value".to_string(),
         }
     }
 }
@@ -87,7 +94,10 @@ impl<'a> Lowerer<'a> {
             ValueKind::Bool(b) => Some(Val::Bool(*b, value.span)),
             ValueKind::Ref(id) => {
                 if let Some((_, v)) = args.iter().find(|(n, _)| *n == id.name) {
-                    return Some(v.clone());
+                    return match v {
+                        Val::Poison(_) => None,
+                        v => Some(v.clone()),
+                    };
                 }
                 let names: Vec<&str> = args.iter().map(|(n, _)| n.as_str()).collect();
                 let mut d = Diagnostic::new(

@@ -8,35 +8,35 @@ use spinal_syntax::source::SourceMap;
 use std::path::{Path, PathBuf};
 
 /// The repository root.
-pub fn repo() -> PathBuf {
+pub(crate) fn repo() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
 }
 
 /// Everything a run of the front half of the pipeline says about one file.
-pub struct Outcome {
-    pub sources: SourceMap,
-    pub diags: Vec<Diagnostic>,
-    pub checked: Option<CheckedNetwork>,
+pub(crate) struct Outcome {
+    pub(crate) sources: SourceMap,
+    pub(crate) diags: Vec<Diagnostic>,
+    pub(crate) checked: Option<CheckedNetwork>,
 }
 
 impl Outcome {
-    pub fn rendered(&self) -> String {
+    pub(crate) fn rendered(&self) -> String {
         render_all(&self.diags, &self.sources)
     }
-    pub fn compiled(&self) -> Compiled {
+    pub(crate) fn compiled(&self) -> Compiled {
         Compiled::new(self.checked.as_ref().expect("the network checks"))
     }
 }
 
 /// Loads, lowers and checks `path`; diagnostics sorted as printed, with file names
 /// relative to the repository root so snapshots do not depend on where it lives.
-pub fn run(path: &Path) -> Outcome {
+pub(crate) fn run(path: &Path) -> Outcome {
     let text = std::fs::read_to_string(path).expect("fixture readable");
     run_text(path, text)
 }
 
 /// [`run`] on text held in memory (as if it were the file at `path`).
-pub fn run_text(path: &Path, text: String) -> Outcome {
+pub(crate) fn run_text(path: &Path, text: String) -> Outcome {
     let mut sources = SourceMap::new();
     let name = path
         .strip_prefix(repo())
