@@ -3,12 +3,17 @@
 //! the time per iteration is the inverse of the real-time factor on one core.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use spinal_body::{BodyConfig, Biped, LegAngles, MuscleId, SensorId, Side, Terrain};
+use spinal_body::{Biped, BodyConfig, LegAngles, MuscleId, SensorId, Side, Terrain};
 use std::hint::black_box;
 
 fn standing() -> BodyConfig {
     let mut cfg = BodyConfig::default();
-    let leg = LegAngles { hip_deg: 10.0, knee_deg: 15.0, ankle_deg: 5.0, toe_deg: 0.0 };
+    let leg = LegAngles {
+        hip_deg: 10.0,
+        knee_deg: 15.0,
+        ankle_deg: 5.0,
+        toe_deg: 0.0,
+    };
     cfg.launch.left = leg;
     cfg.launch.right = leg;
     cfg.launch.forward_velocity = 0.0;
@@ -68,7 +73,9 @@ fn bench(c: &mut Criterion) {
             BatchSize::LargeInput,
         )
     });
-    g.bench_function("new_biped", |bch| bch.iter(|| black_box(Biped::new(&cfg, &Terrain::flat()).unwrap().time())));
+    g.bench_function("new_biped", |bch| {
+        bch.iter(|| black_box(Biped::new(&cfg, &Terrain::flat()).unwrap().time()))
+    });
     g.finish();
 }
 

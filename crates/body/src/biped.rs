@@ -123,8 +123,10 @@ impl Biped {
         let mut multibody_joints = MultibodyJointSet::new();
 
         // Terrain first: it is collider1 of every contact pair with the robot.
-        let ground_groups = InteractionGroups::new(Group::GROUP_1, Group::ALL, InteractionTestMode::And);
-        let robot_groups = InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+        let ground_groups =
+            InteractionGroups::new(Group::GROUP_1, Group::ALL, InteractionTestMode::And);
+        let robot_groups =
+            InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
         let friction = cfg.ground.friction as Real;
         let ground = bodies.insert(RigidBodyBuilder::fixed());
         let ground_collider = if terrain.slope_deg == 0.0 {
@@ -134,12 +136,17 @@ impl Biped {
             let verts = vec![
                 v2([-far, 0.0]),
                 v2([terrain.slope_start, 0.0]),
-                v2([terrain.slope_start + far, terrain.height_at(terrain.slope_start + far)]),
+                v2([
+                    terrain.slope_start + far,
+                    terrain.height_at(terrain.slope_start + far),
+                ]),
             ];
             ColliderBuilder::polyline(verts, None)
         };
         colliders.insert_with_parent(
-            ground_collider.friction(friction).collision_groups(ground_groups),
+            ground_collider
+                .friction(friction)
+                .collision_groups(ground_groups),
             ground,
             &mut bodies,
         );
@@ -159,12 +166,20 @@ impl Biped {
 
         // The robot at zero joint angles with the hip axis at the origin; the launch pose is
         // applied afterwards through the multibody coordinates.
-        let robot_collider = |b: ColliderBuilder| b.density(0.0).friction(friction).collision_groups(robot_groups);
+        let robot_collider = |b: ColliderBuilder| {
+            b.density(0.0)
+                .friction(friction)
+                .collision_groups(robot_groups)
+        };
         let dynamic = |pos: [f64; 2], com: [f64; 2], mass: f64, inertia: f64| {
             RigidBodyBuilder::dynamic()
                 .translation(v2(pos))
                 .can_sleep(false)
-                .additional_mass_properties(MassProperties::new(v2(com), mass as Real, inertia as Real))
+                .additional_mass_properties(MassProperties::new(
+                    v2(com),
+                    mass as Real,
+                    inertia as Real,
+                ))
         };
         let p = &cfg.pelvis;
         let pelvis_centre = [0.0, p.height / 2.0 - p.hip_above_bottom];
@@ -175,18 +190,29 @@ impl Biped {
             p.mass * (p.width * p.width + p.height * p.height) / 12.0,
         ));
         let mut robot_colliders = Vec::new();
-        robot_colliders.push(colliders.insert_with_parent(
-            robot_collider(ColliderBuilder::cuboid((p.width / 2.0) as Real, (p.height / 2.0) as Real))
+        robot_colliders.push(
+            colliders.insert_with_parent(
+                robot_collider(ColliderBuilder::cuboid(
+                    (p.width / 2.0) as Real,
+                    (p.height / 2.0) as Real,
+                ))
                 .translation(v2(pelvis_centre)),
-            pelvis,
-            &mut bodies,
-        ));
+                pelvis,
+                &mut bodies,
+            ),
+        );
         let mut robot_bodies = vec![pelvis];
 
         let f = &cfg.foot;
         let toe_len = f.length - f.heel_length;
-        let hinge = [f.heel_length - f.ankle_forward, -f.ankle_height + f.height / 2.0];
-        let heel_centre = [f.heel_length / 2.0 - f.ankle_forward, -f.ankle_height + f.height / 2.0];
+        let hinge = [
+            f.heel_length - f.ankle_forward,
+            -f.ankle_height + f.height / 2.0,
+        ];
+        let heel_centre = [
+            f.heel_length / 2.0 - f.ankle_forward,
+            -f.ankle_height + f.height / 2.0,
+        ];
         let box_inertia = |m: f64, a: f64, b: f64| m * (a * a + b * b) / 12.0;
         let (tl, sl) = (cfg.thigh.length, cfg.shank.length);
         let deg = |d: f64| d.to_radians() as Real;
@@ -220,22 +246,30 @@ impl Biped {
             for (b, seg) in [(thigh, &cfg.thigh), (shank, &cfg.shank)] {
                 let r = seg.width / 2.0;
                 let half = (seg.length / 2.0 - r).max(0.0);
-                robot_colliders.push(colliders.insert_with_parent(
-                    robot_collider(ColliderBuilder::capsule_y(half as Real, r as Real))
-                        .translation(v2([0.0, -seg.length / 2.0])),
-                    b,
-                    &mut bodies,
-                ));
+                robot_colliders.push(
+                    colliders.insert_with_parent(
+                        robot_collider(ColliderBuilder::capsule_y(half as Real, r as Real))
+                            .translation(v2([0.0, -seg.length / 2.0])),
+                        b,
+                        &mut bodies,
+                    ),
+                );
             }
             let heel_collider = colliders.insert_with_parent(
-                robot_collider(ColliderBuilder::cuboid((f.heel_length / 2.0) as Real, (f.height / 2.0) as Real))
-                    .translation(v2(heel_centre)),
+                robot_collider(ColliderBuilder::cuboid(
+                    (f.heel_length / 2.0) as Real,
+                    (f.height / 2.0) as Real,
+                ))
+                .translation(v2(heel_centre)),
                 heel,
                 &mut bodies,
             );
             let toe_collider = colliders.insert_with_parent(
-                robot_collider(ColliderBuilder::cuboid((toe_len / 2.0) as Real, (f.height / 2.0) as Real))
-                    .translation(v2([toe_len / 2.0, 0.0])),
+                robot_collider(ColliderBuilder::cuboid(
+                    (toe_len / 2.0) as Real,
+                    (f.height / 2.0) as Real,
+                ))
+                .translation(v2([toe_len / 2.0, 0.0])),
                 toe,
                 &mut bodies,
             );
@@ -250,10 +284,26 @@ impl Biped {
             };
             // Insert root → leaf. Limits are in rapier's sense (knee flexion is clockwise).
             let joints = [
-                (pelvis, thigh, revolute([0.0, 0.0], [deg(j.hip_deg[0]), deg(j.hip_deg[1])])),
-                (thigh, shank, revolute([0.0, -tl], [-deg(j.knee_deg[1]), -deg(j.knee_deg[0])])),
-                (shank, heel, revolute([0.0, -sl], [deg(j.ankle_deg[0]), deg(j.ankle_deg[1])])),
-                (heel, toe, revolute(hinge, [deg(j.toe_deg[0]), deg(j.toe_deg[1])])),
+                (
+                    pelvis,
+                    thigh,
+                    revolute([0.0, 0.0], [deg(j.hip_deg[0]), deg(j.hip_deg[1])]),
+                ),
+                (
+                    thigh,
+                    shank,
+                    revolute([0.0, -tl], [-deg(j.knee_deg[1]), -deg(j.knee_deg[0])]),
+                ),
+                (
+                    shank,
+                    heel,
+                    revolute([0.0, -sl], [deg(j.ankle_deg[0]), deg(j.ankle_deg[1])]),
+                ),
+                (
+                    heel,
+                    toe,
+                    revolute(hinge, [deg(j.toe_deg[0]), deg(j.toe_deg[1])]),
+                ),
             ];
             for (a, b, joint) in joints {
                 multibody_joints
@@ -302,10 +352,12 @@ impl Biped {
             v
         };
         {
-            let mb = multibody_joints.get_multibody_mut(mb_index).ok_or_else(|| BodyError::Invalid {
-                field: "joints".into(),
-                message: "multibody missing".into(),
-            })?;
+            let mb = multibody_joints
+                .get_multibody_mut(mb_index)
+                .ok_or_else(|| BodyError::Invalid {
+                    field: "joints".into(),
+                    message: "multibody missing".into(),
+                })?;
             mb.damping_mut().fill(0.0);
             for &li in &toe_links {
                 let dof = mb.link(li).map(|l| l.assembly_id());
@@ -348,10 +400,12 @@ impl Biped {
         let pitch = cfg.launch.pelvis_pitch_deg.to_radians();
         bodies[pelvis].set_position(Iso::new(V2::new(0.0, lift as Real), pitch as Real), true);
         {
-            let mb = multibody_joints.get_multibody_mut(mb_index).ok_or_else(|| BodyError::Invalid {
-                field: "joints".into(),
-                message: "multibody missing".into(),
-            })?;
+            let mb = multibody_joints
+                .get_multibody_mut(mb_index)
+                .ok_or_else(|| BodyError::Invalid {
+                    field: "joints".into(),
+                    message: "multibody missing".into(),
+                })?;
             mb.forward_kinematics(&bodies, true);
             mb.update_rigid_bodies(&mut bodies, true);
             // Forward velocity: the free root's x velocity; with zero joint velocities every
@@ -376,7 +430,11 @@ impl Biped {
             let mc = cfg.muscles.in_order()[id.kind_index()];
             let leg = &legs[id.side().index()];
             muscles.push(Muscle {
-                path: mc.path.iter().map(|a| (segment(leg, &a.segment), v2(a.at))).collect(),
+                path: mc
+                    .path
+                    .iter()
+                    .map(|a| (segment(leg, &a.segment), v2(a.at)))
+                    .collect(),
                 model: LinearHill::new(mc),
                 stimulus: mc.stimulus,
                 activation: 0.0,
@@ -428,7 +486,11 @@ impl Biped {
 
     /// Sets a muscle's activation directly (0..1, clamped; fraction of its largest active force).
     pub fn set_activation(&mut self, muscle: MuscleId, activation: f64) {
-        let a = if activation.is_nan() { 0.0 } else { activation.clamp(0.0, 1.0) };
+        let a = if activation.is_nan() {
+            0.0
+        } else {
+            activation.clamp(0.0, 1.0)
+        };
         self.muscles[muscle.index()].activation = a;
     }
 
@@ -437,7 +499,11 @@ impl Biped {
     pub fn set_motor_voltage(&mut self, muscle: MuscleId, voltage: f64) {
         let st = &self.muscles[muscle.index()].stimulus;
         let max = st.max_force();
-        let a = if max > 0.0 && !voltage.is_nan() { st.force(voltage) / max } else { 0.0 };
+        let a = if max > 0.0 && !voltage.is_nan() {
+            st.force(voltage) / max
+        } else {
+            0.0
+        };
         self.set_activation(muscle, a);
     }
 
@@ -560,8 +626,12 @@ impl Biped {
             let v = match id.quantity() {
                 Quantity::HeelContact => self.contact_force(leg.heel_collider),
                 Quantity::ToeContact => self.contact_force(leg.toe_collider),
-                Quantity::Angle(j) => CLINICAL_SIGN[j] * rel_angle(&self.bodies, chain[j], chain[j + 1]),
-                Quantity::Velocity(j) => CLINICAL_SIGN[j] * rel_angvel(&self.bodies, chain[j], chain[j + 1]),
+                Quantity::Angle(j) => {
+                    CLINICAL_SIGN[j] * rel_angle(&self.bodies, chain[j], chain[j + 1])
+                }
+                Quantity::Velocity(j) => {
+                    CLINICAL_SIGN[j] * rel_angvel(&self.bodies, chain[j], chain[j + 1])
+                }
                 Quantity::MuscleLength(m) => self.muscles[m].length,
                 Quantity::MuscleTension(m) => self.muscles[m].model.tension(),
             };
@@ -588,7 +658,12 @@ impl Biped {
     pub fn pelvis(&self) -> (f64, f64, f64, f64) {
         let rb = &self.bodies[self.pelvis];
         let t = rb.translation();
-        (t.x as f64, t.y as f64, rb.rotation().angle() as f64, rb.linvel().x as f64)
+        (
+            t.x as f64,
+            t.y as f64,
+            rb.rotation().angle() as f64,
+            rb.linvel().x as f64,
+        )
     }
 
     /// Joint angles per side (clinical convention, rad): `[[hip, knee, ankle, toe]; 2]`, left first.
@@ -605,7 +680,10 @@ impl Biped {
 
     /// Total mass of the body as simulated (the sum over its rigid bodies), kg.
     pub fn total_mass(&self) -> f64 {
-        self.robot_bodies.iter().map(|&b| self.bodies[b].mass() as f64).sum()
+        self.robot_bodies
+            .iter()
+            .map(|&b| self.bodies[b].mass() as f64)
+            .sum()
     }
 
     /// Every muscle's tension, N, in [`MuscleId`] order.
@@ -646,7 +724,8 @@ impl Biped {
             return true;
         }
         let h = y - self.terrain.height_at(x);
-        h < self.fall_height_fraction * self.launch_hip_height || (pitch - self.launch_pitch).abs() > self.fall_pitch
+        h < self.fall_height_fraction * self.launch_hip_height
+            || (pitch - self.launch_pitch).abs() > self.fall_pitch
     }
 
     /// The launch height of the hip axis above the ground, m.
@@ -662,7 +741,9 @@ impl Biped {
                 let Some(aabb) = collider_aabb(&self.bodies, &self.colliders, c) else {
                     continue;
                 };
-                let g = self.terrain.height_at((aabb.mins.x as f64 + aabb.maxs.x as f64) / 2.0);
+                let g = self
+                    .terrain
+                    .height_at((aabb.mins.x as f64 + aabb.maxs.x as f64) / 2.0);
                 low = low.min(aabb.mins.y as f64 - g);
             }
         }
@@ -712,10 +793,13 @@ fn launch_rapier_angle(a: &LegAngles, joint: usize) -> f64 {
     CLINICAL_SIGN[joint] * clinical
 }
 
-
 /// A robot collider's bounding box from its body's current pose (collider poses are only
 /// synchronised by the physics step).
-fn collider_aabb(bodies: &RigidBodySet, colliders: &ColliderSet, c: ColliderHandle) -> Option<Aabb> {
+fn collider_aabb(
+    bodies: &RigidBodySet,
+    colliders: &ColliderSet,
+    c: ColliderHandle,
+) -> Option<Aabb> {
     let col = colliders.get(c)?;
     let parent = col.parent()?;
     let local = *col.position_wrt_parent()?;

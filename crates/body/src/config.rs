@@ -313,7 +313,8 @@ impl Default for BodyConfig {
     fn default() -> Self {
         // The embedded file is part of the crate and is checked by the tests; failing to
         // parse it is a build defect, not a user error.
-        BodyConfig::from_toml_str(DEFAULT_BODY_TOML).expect("embedded networks/biped.body.toml is valid")
+        BodyConfig::from_toml_str(DEFAULT_BODY_TOML)
+            .expect("embedded networks/biped.body.toml is valid")
     }
 }
 
@@ -347,7 +348,10 @@ fn check_range(field: &str, r: [f64; 2]) -> Result<(), BodyError> {
     if r[0] < r[1] {
         Ok(())
     } else {
-        Err(invalid(field, format!("needs min < max, got [{}, {}]", r[0], r[1])))
+        Err(invalid(
+            field,
+            format!("needs min < max, got [{}, {}]", r[0], r[1]),
+        ))
     }
 }
 
@@ -382,10 +386,19 @@ impl BodyConfig {
         let s = &self.sim;
         check_pos("sim.dt", s.dt)?;
         if s.dt > 0.01 {
-            return Err(invalid("sim.dt", format!("{} s is too large for the explicit muscle coupling (at most 0.01 s)", s.dt)));
+            return Err(invalid(
+                "sim.dt",
+                format!(
+                    "{} s is too large for the explicit muscle coupling (at most 0.01 s)",
+                    s.dt
+                ),
+            ));
         }
         if s.solver_substeps == 0 || s.solver_substeps > 64 {
-            return Err(invalid("sim.solver_substeps", format!("must be 1..=64, got {}", s.solver_substeps)));
+            return Err(invalid(
+                "sim.solver_substeps",
+                format!("must be 1..=64, got {}", s.solver_substeps),
+            ));
         }
         check_nonneg("sim.gravity", s.gravity)?;
         let g = &self.ground;
@@ -398,7 +411,10 @@ impl BodyConfig {
         check_pos("pelvis.height", p.height)?;
         check_nonneg("pelvis.hip_above_bottom", p.hip_above_bottom)?;
         if p.hip_above_bottom > p.height {
-            return Err(invalid("pelvis.hip_above_bottom", "the hip axis must lie within the pelvis height"));
+            return Err(invalid(
+                "pelvis.hip_above_bottom",
+                "the hip axis must lie within the pelvis height",
+            ));
         }
         check_finite("pelvis.com_above_hip", p.com_above_hip)?;
         for (name, seg) in [("thigh", &self.thigh), ("shank", &self.shank)] {
@@ -410,13 +426,19 @@ impl BodyConfig {
         check_pos("foot.length", f.length)?;
         check_pos("foot.heel_length", f.heel_length)?;
         if f.heel_length >= f.length {
-            return Err(invalid("foot.heel_length", "must be shorter than foot.length (the toe needs a length)"));
+            return Err(invalid(
+                "foot.heel_length",
+                "must be shorter than foot.length (the toe needs a length)",
+            ));
         }
         check_pos("foot.height", f.height)?;
         check_pos("foot.ankle_height", f.ankle_height)?;
         check_nonneg("foot.ankle_forward", f.ankle_forward)?;
         if f.ankle_forward > f.heel_length {
-            return Err(invalid("foot.ankle_forward", "the ankle must lie above the heel block"));
+            return Err(invalid(
+                "foot.ankle_forward",
+                "the ankle must lie above the heel block",
+            ));
         }
         check_pos("foot.heel_mass", f.heel_mass)?;
         check_pos("foot.toe_mass", f.toe_mass)?;
@@ -429,8 +451,12 @@ impl BodyConfig {
         check_range("joints.ankle_deg", j.ankle_deg)?;
         check_range("joints.toe_deg", j.toe_deg)?;
         let fa = &self.fall;
-        if !(fa.height_fraction.is_finite() && fa.height_fraction > 0.0 && fa.height_fraction < 1.0) {
-            return Err(invalid("fall.height_fraction", format!("must be in (0, 1), got {}", fa.height_fraction)));
+        if !(fa.height_fraction.is_finite() && fa.height_fraction > 0.0 && fa.height_fraction < 1.0)
+        {
+            return Err(invalid(
+                "fall.height_fraction",
+                format!("must be in (0, 1), got {}", fa.height_fraction),
+            ));
         }
         check_pos("fall.pitch_deg", fa.pitch_deg)?;
         let l = &self.launch;
@@ -447,27 +473,40 @@ impl BodyConfig {
                 let field = format!("launch.{side}.{jn}");
                 check_finite(&field, v)?;
                 if v < lim[0] || v > lim[1] {
-                    return Err(invalid(field, format!("{v} is outside the joint limits [{}, {}]", lim[0], lim[1])));
+                    return Err(invalid(
+                        field,
+                        format!("{v} is outside the joint limits [{}, {}]", lim[0], lim[1]),
+                    ));
                 }
             }
         }
         for (name, m) in crate::MUSCLE_KINDS.iter().zip(self.muscles.in_order()) {
             let pre = format!("muscles.{name}");
             if m.path.len() < 2 {
-                return Err(invalid(format!("{pre}.path"), "needs at least two attachment points"));
+                return Err(invalid(
+                    format!("{pre}.path"),
+                    "needs at least two attachment points",
+                ));
             }
             for (i, a) in m.path.iter().enumerate() {
                 if !SEGMENTS.contains(&a.segment.as_str()) {
                     return Err(invalid(
                         format!("{pre}.path[{i}].segment"),
-                        format!("no segment named `{}` (segments: {})", a.segment, SEGMENTS.join(", ")),
+                        format!(
+                            "no segment named `{}` (segments: {})",
+                            a.segment,
+                            SEGMENTS.join(", ")
+                        ),
                     ));
                 }
                 check_finite(&format!("{pre}.path[{i}].at"), a.at[0])?;
                 check_finite(&format!("{pre}.path[{i}].at"), a.at[1])?;
             }
             if m.path.iter().all(|a| a.segment == m.path[0].segment) {
-                return Err(invalid(format!("{pre}.path"), "all attachments are on one segment: the muscle would cross no joint"));
+                return Err(invalid(
+                    format!("{pre}.path"),
+                    "all attachments are on one segment: the muscle would cross no joint",
+                ));
             }
             check_pos(&format!("{pre}.rest_length"), m.rest_length)?;
             check_pos(&format!("{pre}.l_width"), m.l_width)?;
@@ -485,7 +524,8 @@ impl BodyConfig {
 
     /// Total mass, kg.
     pub fn total_mass(&self) -> f64 {
-        self.pelvis.mass + 2.0 * (self.thigh.mass + self.shank.mass + self.foot.heel_mass + self.foot.toe_mass)
+        self.pelvis.mass
+            + 2.0 * (self.thigh.mass + self.shank.mass + self.foot.heel_mass + self.foot.toe_mass)
     }
 
     /// Leg length (hip to ankle), m.

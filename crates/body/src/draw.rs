@@ -89,7 +89,11 @@ fn shapes(p: &Pose) -> [(String, &'static str, bool); 5] {
 }
 
 fn terrain_svg(out: &mut String, terrain: &Terrain, x0: f64, x1: f64, dx: f64) {
-    let prof: Vec<[f64; 2]> = terrain.profile(x0, x1).iter().map(|p| [p[0] + dx, p[1]]).collect();
+    let prof: Vec<[f64; 2]> = terrain
+        .profile(x0, x1)
+        .iter()
+        .map(|p| [p[0] + dx, p[1]])
+        .collect();
     let _ = writeln!(
         out,
         r##"<polyline points="{}" fill="none" stroke="#6b4f2a" stroke-width="2"/>"##,
@@ -101,7 +105,11 @@ fn terrain_svg(out: &mut String, terrain: &Terrain, x0: f64, x1: f64, dx: f64) {
             continue;
         }
         let c: Vec<[f64; 2]> = c.iter().map(|p| [p[0] + dx, p[1]]).collect();
-        let _ = writeln!(out, r##"<polygon points="{}" fill="#a0825a"/>"##, points(&c));
+        let _ = writeln!(
+            out,
+            r##"<polygon points="{}" fill="#a0825a"/>"##,
+            points(&c)
+        );
     }
 }
 
@@ -109,7 +117,11 @@ fn bounds(poses: &[Pose]) -> (f64, f64) {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
     for p in poses {
-        for q in p.pelvis.iter().chain(p.legs.iter().flat_map(|l| [&l.hip, &l.knee, &l.ankle, &l.heel, &l.toe])) {
+        for q in p.pelvis.iter().chain(
+            p.legs
+                .iter()
+                .flat_map(|l| [&l.hip, &l.knee, &l.ankle, &l.heel, &l.toe]),
+        ) {
             lo = lo.min(q[1]);
             hi = hi.max(q[1]);
         }
@@ -133,11 +145,20 @@ pub fn stick_figure_svg(poses: &[Pose], terrain: &Terrain) -> String {
         out,
         r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 {top:.1} {width:.1} {height:.1}" width="{width:.0}" height="{height:.0}">"#
     );
-    let _ = writeln!(out, r##"<rect x="0" y="{top:.1}" width="{width:.1}" height="{height:.1}" fill="#ffffff"/>"##);
+    let _ = writeln!(
+        out,
+        r##"<rect x="0" y="{top:.1}" width="{width:.1}" height="{height:.1}" fill="#ffffff"/>"##
+    );
     for (i, p) in poses.iter().enumerate() {
         let hx = p.hip()[0];
         let dx = (i as f64 + 0.5) * spacing - hx;
-        terrain_svg(&mut out, terrain, hx - spacing * 0.45, hx + spacing * 0.45, dx);
+        terrain_svg(
+            &mut out,
+            terrain,
+            hx - spacing * 0.45,
+            hx + spacing * 0.45,
+            dx,
+        );
         let q = p.shifted(dx, 0.0);
         for (pts, colour, filled) in shapes(&q) {
             let _ = writeln!(out, "{}", shape_element(&pts, colour, filled, ""));
@@ -155,7 +176,11 @@ pub fn stick_figure_svg(poses: &[Pose], terrain: &Terrain) -> String {
 }
 
 fn shape_element(pts: &str, colour: &str, filled: bool, inner: &str) -> String {
-    let (tag, fill) = if filled { ("polygon", colour) } else { ("polyline", "none") };
+    let (tag, fill) = if filled {
+        ("polygon", colour)
+    } else {
+        ("polyline", "none")
+    };
     if inner.is_empty() {
         format!(
             r#"<{tag} points="{pts}" fill="{fill}" fill-opacity="0.6" stroke="{colour}" stroke-width="5" stroke-linejoin="round" stroke-linecap="round"/>"#
@@ -180,7 +205,10 @@ pub fn animation_svg(poses: &[Pose], terrain: &Terrain) -> String {
         out,
         r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 {top:.1} {view_w:.1} {height:.1}" width="{view_w:.0}" height="{height:.0}">"#
     );
-    let _ = writeln!(out, r##"<rect x="0" y="{top:.1}" width="{view_w:.1}" height="{height:.1}" fill="#ffffff"/>"##);
+    let _ = writeln!(
+        out,
+        r##"<rect x="0" y="{top:.1}" width="{view_w:.1}" height="{height:.1}" fill="#ffffff"/>"##
+    );
     let Some(first) = poses.first() else {
         out.push_str("</svg>\n");
         return out;
@@ -194,24 +222,45 @@ pub fn animation_svg(poses: &[Pose], terrain: &Terrain) -> String {
         .collect::<Vec<_>>()
         .join(";");
     let anim = |attr: &str, values: &str| {
-        format!(r#"<animate attributeName="{attr}" dur="{dur:.3}s" repeatCount="indefinite" keyTimes="{key_times}" values="{values}"/>"#)
+        format!(
+            r#"<animate attributeName="{attr}" dur="{dur:.3}s" repeatCount="indefinite" keyTimes="{key_times}" values="{values}"/>"#
+        )
     };
     // Camera: keep the hip 1 m from the left edge.
-    let tx: Vec<String> = poses.iter().map(|p| format!("{:.1},0", (1.0 - p.hip()[0]) * SCALE)).collect();
+    let tx: Vec<String> = poses
+        .iter()
+        .map(|p| format!("{:.1},0", (1.0 - p.hip()[0]) * SCALE))
+        .collect();
     let _ = writeln!(out, r#"<g transform="translate({})">"#, tx[0]);
     let _ = writeln!(
         out,
         r#"<animateTransform attributeName="transform" type="translate" dur="{dur:.3}s" repeatCount="indefinite" keyTimes="{key_times}" values="{}"/>"#,
         tx.join(";")
     );
-    let xmin = poses.iter().map(|p| p.hip()[0]).fold(f64::INFINITY, f64::min) - 2.0;
-    let xmax = poses.iter().map(|p| p.hip()[0]).fold(f64::NEG_INFINITY, f64::max) + 2.0;
+    let xmin = poses
+        .iter()
+        .map(|p| p.hip()[0])
+        .fold(f64::INFINITY, f64::min)
+        - 2.0;
+    let xmax = poses
+        .iter()
+        .map(|p| p.hip()[0])
+        .fold(f64::NEG_INFINITY, f64::max)
+        + 2.0;
     terrain_svg(&mut out, terrain, xmin, xmax, 0.0);
     let frames: Vec<[(String, &'static str, bool); 5]> = poses.iter().map(shapes).collect();
     for k in 0..5 {
-        let values = frames.iter().map(|f| f[k].0.as_str()).collect::<Vec<_>>().join(";");
+        let values = frames
+            .iter()
+            .map(|f| f[k].0.as_str())
+            .collect::<Vec<_>>()
+            .join(";");
         let (pts, colour, filled) = &frames[0][k];
-        let _ = writeln!(out, "{}", shape_element(pts, colour, *filled, &anim("points", &values)));
+        let _ = writeln!(
+            out,
+            "{}",
+            shape_element(pts, colour, *filled, &anim("points", &values))
+        );
     }
     out.push_str("</g>\n");
     let _ = writeln!(

@@ -50,10 +50,14 @@ mod terrain;
 
 pub use biped::Biped;
 pub use config::{
-    Attachment, BodyConfig, BodyError, FallConfig, FootConfig, GroundConfig, JointLimits, LaunchConfig, LegAngles,
-    MuscleConfig, MusclesConfig, PelvisConfig, SegmentConfig, SimConfig, StimulusConfig,
+    Attachment, BodyConfig, BodyError, FallConfig, FootConfig, GroundConfig, JointLimits,
+    LaunchConfig, LegAngles, MuscleConfig, MusclesConfig, PelvisConfig, SegmentConfig, SimConfig,
+    StimulusConfig,
 };
 pub use draw::{animation_svg, stick_figure_svg, LegPose, Pose};
 pub use muscle::{LinearHill, MuscleModel};
 pub use names::{muscle_names, sensor_names, MuscleId, SensorId, SensorKind, Side, MUSCLE_KINDS};
-pub use terrain::{Obstacle, Terrain};
+pub use terrain::{
+    Obstacle, Terrain, DEFAULT_OBSTACLE_DISTANCE, DEFAULT_OBSTACLE_HEIGHT, DEFAULT_SLOPE_START,
+    MAX_SLOPE_DEG, OBSTACLE_LENGTH,
+};

@@ -77,7 +77,8 @@ impl LinearHill {
     /// The steady-state internal tension for constant inputs (before clamping), N.
     pub fn steady_state(&self, length: f64, velocity: f64, activation: f64) -> f64 {
         let active = self.length_tension(length) * activation.clamp(0.0, 1.0) * self.max_active;
-        (self.kpe * (length - self.rest_length) + self.b * velocity + active) / (1.0 + self.kpe / self.kse)
+        (self.kpe * (length - self.rest_length) + self.b * velocity + active)
+            / (1.0 + self.kpe / self.kse)
     }
 }
 

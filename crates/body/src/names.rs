@@ -98,7 +98,10 @@ fn quantity_name(q: usize) -> (String, SensorKind) {
     if q < BASE.len() {
         (BASE[q].0.to_string(), BASE[q].1)
     } else if q < BASE.len() + MUSCLE_KINDS.len() {
-        (format!("{}_length", MUSCLE_KINDS[q - BASE.len()]), SensorKind::Length)
+        (
+            format!("{}_length", MUSCLE_KINDS[q - BASE.len()]),
+            SensorKind::Length,
+        )
     } else {
         let m = q - BASE.len() - MUSCLE_KINDS.len();
         (format!("{}_tension", MUSCLE_KINDS[m]), SensorKind::Tension)
@@ -235,9 +238,17 @@ mod tests {
         sorted.dedup();
         assert_eq!(sorted.len(), 40);
         assert_eq!(muscle_names().len(), 12);
-        assert!(names.iter().any(|n| n.0 == "ankle_plantarflexor_tension[R]"));
-        assert_eq!(SensorId::from_name("hip_angle[L]"), SensorId::of("hip_angle", Side::L));
-        assert_eq!(MuscleId::from_name("knee_extensor[R]"), MuscleId::of("knee_extensor", Side::R));
+        assert!(names
+            .iter()
+            .any(|n| n.0 == "ankle_plantarflexor_tension[R]"));
+        assert_eq!(
+            SensorId::from_name("hip_angle[L]"),
+            SensorId::of("hip_angle", Side::L)
+        );
+        assert_eq!(
+            MuscleId::from_name("knee_extensor[R]"),
+            MuscleId::of("knee_extensor", Side::R)
+        );
         assert_eq!(SensorId::from_name("hip_angle[X]"), None);
     }
 

@@ -109,7 +109,10 @@ impl Terrain {
         }
         for o in &self.obstacles {
             if !o.distance.is_finite() || o.distance <= 0.0 {
-                return Err(BodyError::Terrain(format!("obstacle distance {} m must be positive", o.distance)));
+                return Err(BodyError::Terrain(format!(
+                    "obstacle distance {} m must be positive",
+                    o.distance
+                )));
             }
             if !o.height.is_finite() || o.height <= 0.0 || o.height > 0.5 {
                 return Err(BodyError::Terrain(format!(
@@ -123,12 +126,13 @@ impl Terrain {
 }
 
 fn num(part: &str, what: &str, s: &str) -> Result<f64, BodyError> {
-    s.trim().parse::<f64>().map_err(|_| {
-        BodyError::Terrain(format!("`{part}`: {what} `{s}` is not a number"))
-    })
+    s.trim()
+        .parse::<f64>()
+        .map_err(|_| BodyError::Terrain(format!("`{part}`: {what} `{s}` is not a number")))
 }
 
-const SYNTAX: &str = "expected `flat`, `obstacle[:DIST[:HEIGHT]]` or `slope:DEG[:START]`, joined with `+`";
+const SYNTAX: &str =
+    "expected `flat`, `obstacle[:DIST[:HEIGHT]]` or `slope:DEG[:START]`, joined with `+`";
 
 impl FromStr for Terrain {
     type Err = BodyError;
@@ -159,7 +163,9 @@ impl FromStr for Terrain {
                 }
                 "slope" if !args.is_empty() && args.len() <= 2 => {
                     if have_slope {
-                        return Err(BodyError::Terrain(format!("`{s}`: only one slope is allowed")));
+                        return Err(BodyError::Terrain(format!(
+                            "`{s}`: only one slope is allowed"
+                        )));
                     }
                     have_slope = true;
                     t.slope_deg = num(part, "angle", args[0])?;
@@ -173,7 +179,11 @@ impl FromStr for Terrain {
                         "`{part}`: a slope needs an angle in degrees, e.g. `slope:5`"
                     )))
                 }
-                _ => return Err(BodyError::Terrain(format!("unknown terrain `{part}`; {SYNTAX}"))),
+                _ => {
+                    return Err(BodyError::Terrain(format!(
+                        "unknown terrain `{part}`; {SYNTAX}"
+                    )))
+                }
             }
         }
         t.check()?;
@@ -205,7 +215,13 @@ mod tests {
     fn parses_the_documented_forms() {
         assert_eq!("flat".parse::<Terrain>().unwrap(), Terrain::flat());
         let o: Terrain = "obstacle".parse().unwrap();
-        assert_eq!(o.obstacles, vec![Obstacle { distance: 1.5, height: 0.045 }]);
+        assert_eq!(
+            o.obstacles,
+            vec![Obstacle {
+                distance: 1.5,
+                height: 0.045
+            }]
+        );
         let o: Terrain = "obstacle:2.0".parse().unwrap();
         assert_eq!(o.obstacles[0].distance, 2.0);
         let s: Terrain = "slope:-5".parse().unwrap();
@@ -213,7 +229,13 @@ mod tests {
         let c: Terrain = "slope:5:2 + obstacle:3:0.03".parse().unwrap();
         assert_eq!(c.slope_deg, 5.0);
         assert_eq!(c.slope_start, 2.0);
-        assert_eq!(c.obstacles, vec![Obstacle { distance: 3.0, height: 0.03 }]);
+        assert_eq!(
+            c.obstacles,
+            vec![Obstacle {
+                distance: 3.0,
+                height: 0.03
+            }]
+        );
         for t in [Terrain::flat(), o, s, c] {
             assert_eq!(t.to_string().parse::<Terrain>().unwrap(), t);
         }

@@ -2,13 +2,19 @@
 //! muscles, contact forces, determinism and body-file errors.
 
 use spinal_body::{
-    BodyConfig, BodyError, Biped, LegAngles, LinearHill, MuscleId, MuscleModel, SensorId, Side, Terrain,
+    Biped, BodyConfig, BodyError, LegAngles, LinearHill, MuscleId, MuscleModel, SensorId, Side,
+    Terrain,
 };
 
 /// A standing posture: knees slightly bent so the muscles, not the joint limits, carry the body.
 fn standing_config() -> BodyConfig {
     let mut cfg = BodyConfig::default();
-    let leg = LegAngles { hip_deg: 10.0, knee_deg: 15.0, ankle_deg: 5.0, toe_deg: 0.0 };
+    let leg = LegAngles {
+        hip_deg: 10.0,
+        knee_deg: 15.0,
+        ankle_deg: 5.0,
+        toe_deg: 0.0,
+    };
     cfg.launch.left = leg;
     cfg.launch.right = leg;
     cfg.launch.forward_velocity = 0.0;
@@ -27,16 +33,26 @@ struct MusclePd {
 
 impl MusclePd {
     fn new(cfg: &BodyConfig) -> MusclePd {
-        let t = |a: &LegAngles| [a.hip_deg.to_radians(), a.knee_deg.to_radians(), a.ankle_deg.to_radians()];
-        MusclePd { target: [t(&cfg.launch.left), t(&cfg.launch.right)], kp: 6.0, kd: 0.3 }
+        let t = |a: &LegAngles| {
+            [
+                a.hip_deg.to_radians(),
+                a.knee_deg.to_radians(),
+                a.ankle_deg.to_radians(),
+            ]
+        };
+        MusclePd {
+            target: [t(&cfg.launch.left), t(&cfg.launch.right)],
+            kp: 6.0,
+            kd: 0.3,
+        }
     }
 
     fn apply(&self, b: &mut Biped) {
-        let joints = [("hip", "hip_flexor", "hip_extensor"), ("knee", "knee_flexor", "knee_extensor"), (
-            "ankle",
-            "ankle_dorsiflexor",
-            "ankle_plantarflexor",
-        )];
+        let joints = [
+            ("hip", "hip_flexor", "hip_extensor"),
+            ("knee", "knee_flexor", "knee_extensor"),
+            ("ankle", "ankle_dorsiflexor", "ankle_plantarflexor"),
+        ];
         for side in Side::BOTH {
             for (j, (joint, pos, neg)) in joints.iter().enumerate() {
                 let angle = b.sensor(SensorId::of(&format!("{joint}_angle"), side).unwrap());
@@ -53,7 +69,8 @@ fn contact_sum(b: &Biped) -> f64 {
     Side::BOTH
         .iter()
         .map(|&s| {
-            b.sensor(SensorId::of("heel_contact", s).unwrap()) + b.sensor(SensorId::of("toe_contact", s).unwrap())
+            b.sensor(SensorId::of("heel_contact", s).unwrap())
+                + b.sensor(SensorId::of("toe_contact", s).unwrap())
         })
         .sum()
 }
@@ -61,7 +78,11 @@ fn contact_sum(b: &Biped) -> f64 {
 #[test]
 fn masses_sum_to_50_kg_and_the_leg_is_084_m() {
     let cfg = BodyConfig::default();
-    assert!((cfg.total_mass() - 50.0).abs() < 1e-9, "{}", cfg.total_mass());
+    assert!(
+        (cfg.total_mass() - 50.0).abs() < 1e-9,
+        "{}",
+        cfg.total_mass()
+    );
     assert!((cfg.leg_length() - 0.84).abs() < 1e-12);
     let b = Biped::new(&cfg, &Terrain::flat()).unwrap();
     // The mass rapier simulates, summed over the rigid bodies.
@@ -69,7 +90,8 @@ fn masses_sum_to_50_kg_and_the_leg_is_084_m() {
     let p = b.pose();
     for leg in p.legs {
         let hk = ((leg.hip[0] - leg.knee[0]).powi(2) + (leg.hip[1] - leg.knee[1]).powi(2)).sqrt();
-        let ka = ((leg.knee[0] - leg.ankle[0]).powi(2) + (leg.knee[1] - leg.ankle[1]).powi(2)).sqrt();
+        let ka =
+            ((leg.knee[0] - leg.ankle[0]).powi(2) + (leg.knee[1] - leg.ankle[1]).powi(2)).sqrt();
         assert!((hk + ka - 0.84).abs() < 1e-5, "{hk} + {ka}");
     }
 }
@@ -85,7 +107,11 @@ fn launch_state_is_mid_stride_with_forward_velocity() {
     let a = b.joint_angles();
     assert!((a[0][0] - cfg.launch.left.hip_deg.to_radians()).abs() < 1e-5);
     assert!((a[1][1] - cfg.launch.right.knee_deg.to_radians()).abs() < 1e-5);
-    assert!((b.foot_clearance() - cfg.launch.clearance).abs() < 1e-5, "{}", b.foot_clearance());
+    assert!(
+        (b.foot_clearance() - cfg.launch.clearance).abs() < 1e-5,
+        "{}",
+        b.foot_clearance()
+    );
     assert!(!b.fallen());
 }
 
@@ -119,8 +145,14 @@ fn muscle_feedback_holds_it_standing_for_5_s_with_ground_force_equal_to_weight()
         pitch.to_degrees(),
         -1000.0 * b.foot_clearance()
     );
-    assert!((gy - weight).abs() < 0.01 * weight, "vertical ground force {gy} vs {weight}");
-    assert!((cs - weight).abs() < 0.01 * weight, "contact sensors {cs} vs {weight}");
+    assert!(
+        (gy - weight).abs() < 0.01 * weight,
+        "vertical ground force {gy} vs {weight}"
+    );
+    assert!(
+        (cs - weight).abs() < 0.01 * weight,
+        "contact sensors {cs} vs {weight}"
+    );
     assert!(y > 0.95 * h0, "sagged from {h0} to {y}");
 }
 
@@ -134,7 +166,12 @@ fn without_muscles_it_collapses() {
             break;
         }
     }
-    assert!(b.fallen(), "still up at {:.3} s, pelvis {:?}", b.time(), b.pelvis());
+    assert!(
+        b.fallen(),
+        "still up at {:.3} s, pelvis {:?}",
+        b.time(),
+        b.pelvis()
+    );
 }
 
 #[test]
@@ -148,8 +185,13 @@ fn single_muscle_steady_state_matches_closed_form() {
         m.update(x, 0.0, a, 1e-3);
     }
     let tl = 1.0 - (0.02 / c.l_width).powi(2);
-    let closed = (c.kpe * (x - c.rest_length) + tl * a * c.stimulus.max_force()) / (1.0 + c.kpe / c.kse);
-    assert!((m.tension() - closed).abs() <= 1e-9 * closed, "{} vs {closed}", m.tension());
+    let closed =
+        (c.kpe * (x - c.rest_length) + tl * a * c.stimulus.max_force()) / (1.0 + c.kpe / c.kse);
+    assert!(
+        (m.tension() - closed).abs() <= 1e-9 * closed,
+        "{} vs {closed}",
+        m.tension()
+    );
 }
 
 #[test]
@@ -195,11 +237,26 @@ fn bad_body_files_name_the_field() {
     let good = include_str!("../../../networks/biped.body.toml");
     let cases = [
         (good.replace("mass = 8.0", "mass = -8.0"), "thigh.mass"),
-        (good.replace("heel_mass = 0.4", "heel_mas = 0.4"), "heel_mas"),
-        (good.replace("segment = \"shank\", at = [-0.03, -0.08]", "segment = \"shin\", at = [-0.03, -0.08]"), "muscles.knee_flexor.path[1].segment"),
-        (good.replace("[muscles.ankle_dorsiflexor]", "[muscles.ankle_dorsiflexr]"), "ankle_dorsiflexr"),
+        (
+            good.replace("heel_mass = 0.4", "heel_mas = 0.4"),
+            "heel_mas",
+        ),
+        (
+            good.replace(
+                "segment = \"shank\", at = [-0.03, -0.08]",
+                "segment = \"shin\", at = [-0.03, -0.08]",
+            ),
+            "muscles.knee_flexor.path[1].segment",
+        ),
+        (
+            good.replace("[muscles.ankle_dorsiflexor]", "[muscles.ankle_dorsiflexr]"),
+            "ankle_dorsiflexr",
+        ),
         (good.replace("dt = 0.001", "dt = \"fast\""), "dt"),
-        (good.replace("knee_deg = 5.0", "knee_deg = 170.0"), "launch.left.knee_deg"),
+        (
+            good.replace("knee_deg = 5.0", "knee_deg = 170.0"),
+            "launch.left.knee_deg",
+        ),
     ];
     for (text, field) in cases {
         let e = BodyConfig::from_toml_str(&text).unwrap_err();
@@ -209,13 +266,23 @@ fn bad_body_files_name_the_field() {
             assert!(line.is_some(), "{msg}");
         }
     }
-    assert_eq!(BodyConfig::from_toml_str(good).unwrap(), BodyConfig::default());
+    assert_eq!(
+        BodyConfig::from_toml_str(good).unwrap(),
+        BodyConfig::default()
+    );
 }
 
 #[test]
 fn builds_on_every_terrain() {
     let cfg = BodyConfig::default();
-    for t in ["flat", "obstacle", "obstacle:2.0", "slope:5", "slope:-5", "slope:5+obstacle:3"] {
+    for t in [
+        "flat",
+        "obstacle",
+        "obstacle:2.0",
+        "slope:5",
+        "slope:-5",
+        "slope:5+obstacle:3",
+    ] {
         let terrain: Terrain = t.parse().unwrap();
         let mut b = Biped::new(&cfg, &terrain).unwrap();
         for _ in 0..50 {
