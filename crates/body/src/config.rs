@@ -371,8 +371,14 @@ impl BodyConfig {
                 }
                 None => (None, None),
             };
+            // Quote the offending line so the message names the field even when the parser's
+            // own message (a type mismatch, say) does not.
+            let mut message = e.message().trim().to_string();
+            if let Some(l) = line.and_then(|l| text.lines().nth(l - 1)) {
+                message = format!("{message} (in `{}`)", l.trim());
+            }
             BodyError::Parse {
-                message: e.message().to_string(),
+                message,
                 line,
                 column,
             }
