@@ -119,6 +119,7 @@ fn read(
     text: &str,
     opts: &ImportOptions,
 ) -> Result<(model::Model, ImportReport), ImportError> {
+    xml::reset_lines();
     let doc = xml::parse(text, opts.max_bytes, opts.max_depth)?;
     let mut report = ImportReport::new(path_name);
     let stem = file_stem(path_name);

@@ -5,6 +5,8 @@
 //! DTDs (and so entity expansion) are refused by the parser, and the element nesting depth
 //! is checked iteratively after parsing, so no later walk can overflow the stack.
 
+use std::cell::RefCell;
+
 use roxmltree::{Document, Node, ParsingOptions};
 
 use crate::error::{ErrorKind, ImportError};
@@ -143,10 +145,38 @@ fn check_depth(doc: &Document<'_>, max_depth: usize) -> Result<(), ImportError> 
     Ok(())
 }
 
-/// 1-based line and column of the start of a node.
+thread_local! {
+    /// Line starts of the document being read, keyed by its text's address and length.
+    /// Reset by [`reset_lines`] at the start of every read, so a key cannot go stale.
+    static LINES: RefCell<(usize, usize, Vec<usize>)> = const { RefCell::new((0, 0, Vec::new())) };
+}
+
+/// Forgets the line table (called before each read).
+pub(crate) fn reset_lines() {
+    LINES.with(|c| *c.borrow_mut() = (0, 0, Vec::new()));
+}
+
+/// 1-based line and column (in characters) of the start of a node. Lines come from a
+/// table built once per document: positions are asked for every imported element.
 pub(crate) fn pos(node: Node<'_, '_>) -> (u32, u32) {
-    let p = node.document().text_pos_at(node.range().start);
-    (p.row, p.col)
+    let text = node.document().input_text();
+    let off = node.range().start.min(text.len());
+    LINES.with(|c| {
+        let mut c = c.borrow_mut();
+        let key = (text.as_ptr() as usize, text.len());
+        if (c.0, c.1) != key || c.2.is_empty() {
+            let mut starts = vec![0usize];
+            starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+            *c = (key.0, key.1, starts);
+        }
+        let line = match c.2.binary_search(&off) {
+            Ok(i) => i,
+            Err(i) => i.saturating_sub(1),
+        };
+        let start = c.2[line];
+        let col = text.get(start..off).map_or(0, |s| s.chars().count());
+        (line as u32 + 1, col as u32 + 1)
+    })
 }
 
 /// The element path of a node, e.g. `Simulation/Environment/Organisms/Organism[2]/Name`.
