@@ -428,6 +428,7 @@ fn a_non_animatlab_root_is_an_error() {
 /// AnimatLab's own update for the postsynaptic cell (`animatlab-format.md` §5–6, engine
 /// units): the pooled conductance jumps by G when the spike arrives, is used, then decays;
 /// `E ← E·DCE + g (E_syn − Vrest)(1 − DCE)/Gtot` with `Gtot = 1 + g`, `DCE = exp(−Gtot dt/τ)`.
+#[allow(clippy::too_many_arguments)] // the equation's own parameters, in AnimatLab's order
 fn animatlab_psp(
     steps: usize,
     arrive: usize,
