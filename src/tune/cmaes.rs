@@ -90,10 +90,21 @@ impl Constants {
         let cc = (4.0 + mu_eff / nf) / (nf + 4.0 + 2.0 * mu_eff / nf);
         let cs = (mu_eff + 2.0) / (nf + mu_eff + 5.0);
         let c1 = 2.0 / ((nf + 1.3).powi(2) + mu_eff);
-        let cmu = (1.0 - c1).min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0).powi(2) + mu_eff));
+        let cmu =
+            (1.0 - c1).min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0).powi(2) + mu_eff));
         let damps = 1.0 + 2.0 * (((mu_eff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + cs;
         let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
-        Constants { mu, weights, mu_eff, cc, cs, c1, cmu, damps, chi_n }
+        Constants {
+            mu,
+            weights,
+            mu_eff,
+            cc,
+            cs,
+            c1,
+            cmu,
+            damps,
+            chi_n,
+        }
     }
 }
 
@@ -128,7 +139,10 @@ impl Cmaes {
     pub fn new(x0: &[f64], sigma0: f64, lambda: usize, seed: u64) -> Cmaes {
         assert!(!x0.is_empty(), "CMA-ES needs at least one parameter");
         assert!(lambda >= 2, "CMA-ES needs a population of at least 2");
-        assert!(sigma0.is_finite() && sigma0 > 0.0, "sigma0 must be positive");
+        assert!(
+            sigma0.is_finite() && sigma0 > 0.0,
+            "sigma0 must be positive"
+        );
         let n = x0.len();
         let mut cov = vec![0.0; n * n];
         for i in 0..n {
@@ -160,11 +174,21 @@ impl Cmaes {
         if n == 0 || state.lambda < 2 {
             return Err(StateError("dimension 0 or population below 2".into()));
         }
-        if state.mean.len() != n || state.pc.len() != n || state.ps.len() != n || state.cov.len() != n * n {
+        if state.mean.len() != n
+            || state.pc.len() != n
+            || state.ps.len() != n
+            || state.cov.len() != n * n
+        {
             return Err(StateError(format!("vectors do not match dimension {n}")));
         }
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        if !finite(&state.mean) || !finite(&state.cov) || !finite(&state.pc) || !finite(&state.ps) || !state.sigma.is_finite() || state.sigma <= 0.0 {
+        if !finite(&state.mean)
+            || !finite(&state.cov)
+            || !finite(&state.pc)
+            || !finite(&state.ps)
+            || !state.sigma.is_finite()
+            || state.sigma <= 0.0
+        {
             return Err(StateError("a number in the state is not finite".into()));
         }
         if let Some(b) = &state.best {
@@ -173,7 +197,12 @@ impl Cmaes {
             }
         }
         let k = Constants::new(n, state.lambda);
-        let mut s = Cmaes { state, k, b: DMatrix::identity(n, n), d: DVector::from_element(n, 1.0) };
+        let mut s = Cmaes {
+            state,
+            k,
+            b: DMatrix::identity(n, n),
+            d: DVector::from_element(n, 1.0),
+        };
         s.decompose();
         Ok(s)
     }
@@ -193,7 +222,9 @@ impl Cmaes {
     /// Recomputes `b`, `d` from the covariance (symmetrised first).
     fn decompose(&mut self) {
         let n = self.state.dim;
-        let c = DMatrix::from_fn(n, n, |i, j| 0.5 * (self.state.cov[i * n + j] + self.state.cov[j * n + i]));
+        let c = DMatrix::from_fn(n, n, |i, j| {
+            0.5 * (self.state.cov[i * n + j] + self.state.cov[j * n + i])
+        });
         let eig = SymmetricEigen::new(c);
         // Eigenvalues can come out a hair below zero from round-off: floor them.
         self.d = eig.eigenvalues.map(|e| e.max(1e-300).sqrt());
@@ -208,7 +239,9 @@ impl Cmaes {
         for _ in 0..self.state.lambda {
             let z = DVector::from_fn(n, |_, _| rng.normal());
             let y = &self.b * z.component_mul(&self.d);
-            let x: Vec<f64> = (0..n).map(|i| mirror(self.state.mean[i] + self.state.sigma * y[i])).collect();
+            let x: Vec<f64> = (0..n)
+                .map(|i| mirror(self.state.mean[i] + self.state.sigma * y[i]))
+                .collect();
             out.push(x);
         }
         self.state.rng = rng.s;
@@ -225,15 +258,29 @@ impl Cmaes {
         let lambda = self.state.lambda;
         assert_eq!(xs.len(), lambda, "one point per population member");
         assert_eq!(costs.len(), lambda, "one cost per point");
-        let cost = |i: usize| if costs[i].is_nan() { f64::INFINITY } else { costs[i] };
+        let cost = |i: usize| {
+            if costs[i].is_nan() {
+                f64::INFINITY
+            } else {
+                costs[i]
+            }
+        };
         let mut order: Vec<usize> = (0..lambda).collect();
         // Stable sort on a total order: ties keep the sampling order (deterministic).
         order.sort_by(|&a, &b| cost(a).total_cmp(&cost(b)));
 
         let best_i = order[0];
-        let improved = self.state.best.as_ref().is_none_or(|b| cost(best_i) < b.cost);
+        let improved = self
+            .state
+            .best
+            .as_ref()
+            .is_none_or(|b| cost(best_i) < b.cost);
         if improved {
-            self.state.best = Some(Best { x: xs[best_i].clone(), cost: cost(best_i), generation: self.state.generation });
+            self.state.best = Some(Best {
+                x: xs[best_i].clone(),
+                cost: cost(best_i),
+                generation: self.state.generation,
+            });
         }
 
         let k = &self.k;
@@ -258,7 +305,8 @@ impl Cmaes {
             + inv_sqrt_yw * (k.cs * (2.0 - k.cs) * k.mu_eff).sqrt();
         let g1 = (self.state.generation + 1) as f64;
         let ps_norm = ps.norm();
-        let hsig = ps_norm / (1.0 - (1.0 - k.cs).powf(2.0 * g1)).sqrt() / k.chi_n < 1.4 + 2.0 / (n as f64 + 1.0);
+        let hsig = ps_norm / (1.0 - (1.0 - k.cs).powf(2.0 * g1)).sqrt() / k.chi_n
+            < 1.4 + 2.0 / (n as f64 + 1.0);
         let hs = if hsig { 1.0 } else { 0.0 };
         let pc = DVector::from_column_slice(&self.state.pc) * (1.0 - k.cc)
             + &yw * (hs * (k.cc * (2.0 - k.cc) * k.mu_eff).sqrt());
@@ -291,7 +339,11 @@ impl Cmaes {
     pub fn step(&mut self, f: impl FnOnce(&[Vec<f64>]) -> Vec<f64>) -> f64 {
         let xs = self.ask();
         let costs = f(&xs);
-        let best = costs.iter().copied().map(|c| if c.is_nan() { f64::INFINITY } else { c }).fold(f64::INFINITY, f64::min);
+        let best = costs
+            .iter()
+            .copied()
+            .map(|c| if c.is_nan() { f64::INFINITY } else { c })
+            .fold(f64::INFINITY, f64::min);
         self.tell(&xs, &costs);
         best
     }
@@ -303,7 +355,11 @@ fn mirror(x: f64) -> f64 {
         return 0.5;
     }
     let r = x.rem_euclid(2.0);
-    if r > 1.0 { 2.0 - r } else { r }
+    if r > 1.0 {
+        2.0 - r
+    } else {
+        r
+    }
 }
 
 /// xoshiro256** seeded through splitmix64; normals by Box–Muller (one per call, so the
@@ -323,7 +379,9 @@ impl Xoshiro {
             x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
             x ^ (x >> 31)
         };
-        Xoshiro { s: [next(), next(), next(), next()] }
+        Xoshiro {
+            s: [next(), next(), next(), next()],
+        }
     }
 
     fn next_u64(&mut self) -> u64 {
@@ -356,13 +414,18 @@ mod tests {
     use super::*;
 
     fn sphere(x: &[f64]) -> f64 {
-        x.iter().enumerate().map(|(i, v)| (v - 0.2 - 0.1 * i as f64).powi(2)).sum()
+        x.iter()
+            .enumerate()
+            .map(|(i, v)| (v - 0.2 - 0.1 * i as f64).powi(2))
+            .sum()
     }
 
     /// Rosenbrock on [-2, 2]^n mapped from the unit box; minimum 0 at unit 0.75.
     fn rosenbrock(u: &[f64]) -> f64 {
         let x: Vec<f64> = u.iter().map(|v| 4.0 * v - 2.0).collect();
-        x.windows(2).map(|w| 100.0 * (w[1] - w[0] * w[0]).powi(2) + (1.0 - w[0]).powi(2)).sum()
+        x.windows(2)
+            .map(|w| 100.0 * (w[1] - w[0] * w[0]).powi(2) + (1.0 - w[0]).powi(2))
+            .sum()
     }
 
     fn run(f: fn(&[f64]) -> f64, n: usize, gens: usize, seed: u64) -> Cmaes {

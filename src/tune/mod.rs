@@ -1,3 +1,5 @@
-//! Parameter search: CMA-ES ([`cmaes`]) over a network's `tune()` parameters.
+//! Parameter search: CMA-ES ([`cmaes`]) over a network's `tune()` parameters, scored by
+//! the staged walking cost ([`cost`]).
 
 pub mod cmaes;
+pub mod cost;

@@ -1,0 +1,40 @@
+//! The whole closed loop on one core: networks/biped.snn coupled to the biped, one
+//! simulated second per iteration (1000 physics steps, 10 000 network steps). The
+//! real-time factor is 1 s divided by the time per iteration; the goal is ≥ 150×.
+//! Results: benches/CLOSED_LOOP.md.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use spinal::sim::{ClosedLoop, Wiring};
+use spinal_body::{BodyConfig, Terrain};
+use std::path::Path;
+
+fn closed_loop(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("networks/biped.snn");
+    let front = spinal::Front::load(&path);
+    let checked = front.checked.as_ref().expect("networks/biped.snn checks");
+    let ck = spinal_net::compile(checked);
+    let wiring = Wiring::from_compiled(&ck).expect("binds the biped");
+    let body = BodyConfig::default();
+    let terrain = Terrain::flat();
+    let fresh = || ClosedLoop::new(&ck.spec, wiring.clone(), &body, &terrain).expect("builds");
+    let mut g = c.benchmark_group("closed_loop");
+    g.sample_size(10);
+    // One simulated second from the launch state (the first second of a walk, a fall
+    // included if it happens: the loop keeps stepping the fallen body).
+    g.bench_function("biped_1s", |b| {
+        b.iter_batched(
+            fresh,
+            |mut lp| {
+                for _ in 0..1000 {
+                    lp.step().expect("no divergence");
+                }
+                lp
+            },
+            criterion::BatchSize::LargeInput,
+        );
+    });
+    g.finish();
+}
+
+criterion_group!(benches, closed_loop);
+criterion_main!(benches);

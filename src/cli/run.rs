@@ -1,0 +1,295 @@
+//! `spinal run FILE`: the network closed-loop with the biped. Writes `DIR/summary.json`,
+//! `DIR/trace.csv` and the report (figures, `report.html`), every file atomically.
+//! Exit 0 when the biped walked the whole duration, 3 when it fell, 1 on any error.
+
+use crate::report::{
+    parse_gait_reference, write_run_report, GaitCycle, LegAngles, Line, PotentialPanel, RunData,
+    VoltageRow,
+};
+use crate::sim::{ClosedLoop, GaitReference, RunOptions, Summary, Wiring};
+use crate::Front;
+use spinal_body::{BodyConfig, Terrain};
+use spinal_kernel::NeuronId;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `spinal run`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    /// The network file.
+    file: PathBuf,
+    /// Terrain: flat, obstacle, slope:DEG (also obstacle:DIST[:HEIGHT], slope:DEG:START, joined with +).
+    #[arg(long, default_value = "flat")]
+    terrain: String,
+    /// Simulated time, s (default: the network's `sim { duration }`).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Output folder.
+    #[arg(long, default_value = "out/run")]
+    out: PathBuf,
+    /// Body description (TOML); default: the built-in biped.
+    #[arg(long)]
+    body: Option<PathBuf>,
+    /// The human gait reference (folder or CSV); default: $SPINAL_GAIT_REFERENCE or ../shared/gait-reference.
+    #[arg(long)]
+    gait_reference: Option<PathBuf>,
+    /// Do not show a progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// A network file compiled for the closed loop.
+pub(crate) struct Prepared {
+    pub(crate) front: Front,
+    pub(crate) compiled: spinal_net::CompiledKernel,
+    pub(crate) canon: spinal_net::Compiled,
+    pub(crate) wiring: Wiring,
+}
+
+/// Loads, checks and compiles `file` for the biped; prints diagnostics; `Err` is a message.
+pub(crate) fn prepare(file: &Path) -> Result<Prepared, String> {
+    let front = Front::load(file);
+    super::report_diagnostics(&front.diagnostics, &front.sources);
+    let Some(checked) = front.checked.as_ref() else {
+        return Err(format!("{}: the network has errors", file.display()));
+    };
+    let canon = spinal_net::Compiled::new(checked);
+    if canon.body.name != "biped" {
+        return Err(format!(
+            "{}: the network is written for body `{}` (a declared interface), which `spinal run` cannot simulate; it runs networks for `body biped`",
+            file.display(),
+            canon.body.name
+        ));
+    }
+    let compiled = spinal_net::compile(checked);
+    let wiring =
+        Wiring::from_compiled(&compiled).map_err(|e| format!("{}: {e}", file.display()))?;
+    Ok(Prepared {
+        front,
+        compiled,
+        canon,
+        wiring,
+    })
+}
+
+/// Reads a body file, or the built-in biped.
+pub(crate) fn body_config(path: Option<&Path>) -> Result<BodyConfig, String> {
+    match path {
+        None => Ok(BodyConfig::default()),
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            BodyConfig::from_toml_str(&text).map_err(|e| format!("{}: {e}", p.display()))
+        }
+    }
+}
+
+/// Neurons recorded for the report when the network has them (Fig. 4 of the paper).
+const FIG4: [(&str, &[&str]); 3] = [
+    (
+        "(a) right leg sensor neurons",
+        &["heel_sn[R]", "toe_sn[R]", "hip_mid_sn[R]"],
+    ),
+    (
+        "(b) left leg sensor neurons",
+        &["heel_sn[L]", "toe_sn[L]", "hip_mid_sn[L]"],
+    ),
+    (
+        "(c) right leg RG and PF neurons",
+        &[
+            "rg[R]",
+            "hip[R].ext",
+            "hip[R].flx",
+            "knee[R].ext",
+            "knee[R].flx",
+            "ankle[R].ext",
+            "ankle[R].flx",
+        ],
+    ),
+];
+
+/// The probes: Fig. 4's neurons present in the network, else the first twelve neurons.
+pub(crate) fn probes(names: &[String]) -> Vec<(String, NeuronId)> {
+    let find = |n: &str| {
+        names
+            .iter()
+            .position(|m| m == n)
+            .map(|i| (n.to_string(), NeuronId(i as u32)))
+    };
+    let mut p: Vec<(String, NeuronId)> = FIG4
+        .iter()
+        .flat_map(|(_, ns)| ns.iter().filter_map(|n| find(n)))
+        .collect();
+    if p.is_empty() {
+        p = names
+            .iter()
+            .take(12)
+            .enumerate()
+            .map(|(i, n)| (n.clone(), NeuronId(i as u32)))
+            .collect();
+    }
+    p
+}
+
+pub(crate) fn run(a: &Args) -> u8 {
+    match run_inner(a) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e}");
+            1
+        }
+    }
+}
+
+fn run_inner(a: &Args) -> Result<u8, String> {
+    let terrain: Terrain = a
+        .terrain
+        .parse()
+        .map_err(|e| format!("--terrain {}: {e}", a.terrain))?;
+    let body = body_config(a.body.as_deref())?;
+    let p = prepare(&a.file)?;
+    let duration = a.duration.unwrap_or(p.canon.sim.duration);
+    if !(duration.is_finite() && duration > 0.0 && duration <= 3600.0) {
+        return Err(format!(
+            "--duration {duration}: must be a positive number of seconds, at most 3600"
+        ));
+    }
+    let mut lp = ClosedLoop::new(&p.compiled.spec, p.wiring.clone(), &body, &terrain)
+        .map_err(|e| format!("{}: {e}", a.file.display()))?;
+    let opts = RunOptions {
+        duration,
+        probes: probes(&p.compiled.neuron_names),
+        ..RunOptions::default()
+    };
+    let bar = if a.quiet || duration < 5.0 {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::new(duration.ceil() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{msg} [{bar:30}] {pos}/{len} s simulated ({elapsed})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b.set_message("run");
+        b
+    };
+    let out = lp
+        .run(&opts, &mut |t| bar.set_position(t.floor() as u64))
+        .map_err(|e| format!("{}: {e}", a.file.display()))?;
+    bar.finish_and_clear();
+
+    let ref_path = GaitReference::locate(a.gait_reference.as_deref());
+    let reference = match &ref_path {
+        Some(p) => GaitReference::load(p).map_err(|e| e.to_string()),
+        None => Err("not found: give --gait-reference or set SPINAL_GAIT_REFERENCE".to_string()),
+    };
+    let (summary, _metrics) = Summary::new(
+        &out,
+        duration,
+        terrain.to_string(),
+        p.compiled.spec.seed,
+        Some(p.canon.hash.clone()),
+        reference.as_ref().map_err(Clone::clone),
+    );
+    let json = summary.to_json();
+    crate::cli::write_atomic(&a.out.join("trace.csv"), out.trace.to_csv().as_bytes())?;
+    crate::cli::write_atomic(&a.out.join("summary.json"), json.as_bytes())?;
+
+    // The report: figures and page, from the trace.
+    let report_ref: Option<GaitCycle> = reference
+        .as_ref()
+        .ok()
+        .and_then(|r| std::fs::read_to_string(&r.path).ok())
+        .and_then(|t| parse_gait_reference(&t).ok());
+    write_report(a, &out, &summary, &terrain, report_ref.as_ref())?;
+
+    eprintln!(
+        "{}: {} after {:.2} s, {:.2} m at {:.2} m/s ({}; {:.0}x real time) -> {}",
+        a.file.display(),
+        if out.fell { "fell" } else { "walked" },
+        out.walked_s,
+        summary.distance_m,
+        summary.mean_speed_mps,
+        terrain,
+        summary.realtime_factor,
+        a.out.display()
+    );
+    Ok(if out.fell { 3 } else { 0 })
+}
+
+fn write_report(
+    a: &Args,
+    out: &crate::sim::Outcome,
+    summary: &Summary,
+    terrain: &Terrain,
+    reference: Option<&GaitCycle>,
+) -> Result<(), String> {
+    let tr = &out.trace;
+    let deg = |side: usize, j: usize| -> Vec<f64> {
+        tr.joint_angles
+            .iter()
+            .map(|a| a[side][j].to_degrees())
+            .collect()
+    };
+    let (hip, knee, ankle) = (deg(1, 0), deg(1, 1), deg(1, 2));
+    let contact = |side: usize, part: usize| -> Vec<f64> {
+        tr.contacts.iter().map(|c| c[side][part]).collect()
+    };
+    let cs = [contact(0, 0), contact(0, 1), contact(1, 0), contact(1, 1)];
+    let labels = [
+        "heel_contact[L]",
+        "toe_contact[L]",
+        "heel_contact[R]",
+        "toe_contact[R]",
+    ];
+    let potentials: Vec<Vec<f64>> = (0..tr.probe_names.len())
+        .map(|k| tr.potentials.iter().map(|v| v[k]).collect())
+        .collect();
+    let panels: Vec<PotentialPanel<'_>> = FIG4
+        .iter()
+        .map(|(title, names)| PotentialPanel {
+            title,
+            rows: names
+                .iter()
+                .filter_map(|n| tr.probe_names.iter().position(|m| m == n))
+                .map(|k| VoltageRow {
+                    name: &tr.probe_names[k],
+                    v: &potentials[k],
+                    spikes: &tr.probe_spikes[k],
+                })
+                .collect(),
+        })
+        .filter(|p| !p.rows.is_empty())
+        .collect();
+    let stick =
+        (!tr.poses.is_empty()).then(|| spinal_body::stick_figure_svg(&frames(&tr.poses), terrain));
+    let anim = (!tr.poses.is_empty()).then(|| spinal_body::animation_svg(&tr.poses, terrain));
+    let title = format!("{} on {}", a.file.display(), terrain);
+    let data = RunData {
+        title: &title,
+        t: &tr.time,
+        right: LegAngles {
+            hip: &hip,
+            knee: &knee,
+            ankle: &ankle,
+        },
+        right_heel_strikes: out.heel_strikes()[1],
+        contacts: labels
+            .iter()
+            .zip(&cs)
+            .map(|(l, y)| Line { label: l, y })
+            .collect(),
+        v_t: &tr.time,
+        potentials: panels,
+        stick_frames_svg: stick.as_deref(),
+        animation_svg: anim.as_deref(),
+        reference,
+    };
+    let value = serde_json::to_value(summary).map_err(|e| e.to_string())?;
+    write_run_report(&a.out, &data, &value)
+}
+
+/// About eight evenly spaced poses for the stick-frame strip.
+fn frames(poses: &[spinal_body::Pose]) -> Vec<spinal_body::Pose> {
+    let step = (poses.len() / 8).max(1);
+    poses.iter().step_by(step).copied().collect()
+}

@@ -1,0 +1,395 @@
+//! `spinal tune FILE`: CMA-ES over the network's `tune(...)` parameters, each scaled to
+//! `[0, 1]` over its bounds; rollouts run in parallel (rayon) and stop at a fall; the
+//! state is checkpointed atomically after every generation (`--resume` goes on from it);
+//! the best values are written into a copy of the network file (`-o`), with a header
+//! comment recording the command, seed, evaluations and wall time.
+
+use super::run::{body_config, prepare};
+use crate::sim::{ClosedLoop, GaitMetrics, GaitReference, RunOptions, Summary};
+use crate::tune::cmaes::{default_population, Cmaes, CmaesState};
+use crate::tune::cost::Stages;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use spinal_body::{BodyConfig, Terrain};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `spinal tune`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    /// The network file (its `tune(init, lo .. hi)` values are searched).
+    file: PathBuf,
+    /// Generations to run (in total, counting those of a resumed checkpoint).
+    #[arg(long, default_value_t = 50)]
+    generations: u64,
+    /// Random seed of the search (default: the network's sim seed).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Checkpoint file, rewritten atomically after every generation.
+    #[arg(long, default_value = "out/tune/checkpoint.json")]
+    checkpoint: PathBuf,
+    /// Go on from the checkpoint instead of starting afresh.
+    #[arg(long)]
+    resume: bool,
+    /// The tuned network file to write (default: FILE with `.tuned.snn`).
+    #[arg(short = 'o', long = "output")]
+    output: Option<PathBuf>,
+    /// Simulated time of one rollout, s.
+    #[arg(long, default_value_t = 10.0)]
+    duration: f64,
+    /// Conditions every candidate is scored on, comma-separated terrains (mean cost).
+    #[arg(long, default_value = "flat")]
+    terrains: String,
+    /// Population size (default 4 + 3 ln n).
+    #[arg(long)]
+    population: Option<usize>,
+    /// Initial step size, as a fraction of each parameter's range.
+    #[arg(long, default_value_t = 0.25)]
+    sigma: f64,
+    /// Body description (TOML); default: the built-in biped.
+    #[arg(long)]
+    body: Option<PathBuf>,
+    /// The human gait reference (folder or CSV) for the gait-shape stage.
+    #[arg(long)]
+    gait_reference: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Do not show a progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// What the checkpoint file holds: the search state and what it is a search of.
+#[derive(Debug, Serialize, Deserialize)]
+struct Checkpoint {
+    format: String,
+    network_hash: String,
+    tunables: Vec<String>,
+    terrains: Vec<String>,
+    duration: f64,
+    /// Wall time spent so far, s (over all sessions of this search).
+    wall_s: f64,
+    cmaes: CmaesState,
+}
+
+const FORMAT: &str = "spinal-tune-checkpoint/1";
+
+pub(crate) fn run(a: &Args) -> u8 {
+    match run_inner(a) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e}");
+            1
+        }
+    }
+}
+
+/// Everything a rollout needs, shared by the workers.
+struct Problem<'a> {
+    checked: &'a spinal_net::CheckedNetwork,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    terrains: Vec<Terrain>,
+    body: BodyConfig,
+    duration: f64,
+    reference: Option<GaitReference>,
+}
+
+impl Problem<'_> {
+    fn si(&self, u: &[f64]) -> Vec<f64> {
+        u.iter()
+            .zip(self.lo.iter().zip(&self.hi))
+            .map(|(x, (l, h))| (l + x.clamp(0.0, 1.0) * (h - l)).clamp(*l, *h))
+            .collect()
+    }
+
+    /// Cost of one candidate on one terrain; a candidate that cannot be built or diverges
+    /// gets the worst cost of every stage.
+    fn rollout(&self, u: &[f64], terrain: &Terrain) -> f64 {
+        let worst = Stages {
+            survival: 1.0,
+            distance: 1.0,
+            speed: 1.0,
+            shape: 1.0,
+            effort: 1.0,
+        }
+        .cost();
+        let Ok(ck) = spinal_net::compile_with(self.checked, &self.si(u)) else {
+            return worst;
+        };
+        let Ok(wiring) = crate::sim::Wiring::from_compiled(&ck) else {
+            return worst;
+        };
+        let Ok(mut lp) = ClosedLoop::new(&ck.spec, wiring, &self.body, terrain) else {
+            return worst;
+        };
+        let opts = RunOptions {
+            duration: self.duration,
+            record_every: 10,
+            pose_every: 0,
+            probes: Vec::new(),
+        };
+        let Ok(out) = lp.run(&opts, &mut |_| {}) else {
+            return worst;
+        };
+        let (_, gait): (Summary, GaitMetrics) = Summary::new(
+            &out,
+            self.duration,
+            String::new(),
+            0,
+            None,
+            self.reference.as_ref().ok_or_else(String::new),
+        );
+        Stages::of(&out, &gait, self.duration).cost()
+    }
+
+    fn cost(&self, u: &[f64]) -> f64 {
+        self.terrains
+            .iter()
+            .map(|t| self.rollout(u, t))
+            .sum::<f64>()
+            / self.terrains.len() as f64
+    }
+}
+
+fn run_inner(a: &Args) -> Result<(), String> {
+    if !(a.duration.is_finite() && a.duration > 0.0 && a.duration <= 600.0) {
+        return Err(format!(
+            "--duration {}: must be positive, at most 600 s",
+            a.duration
+        ));
+    }
+    if !(a.sigma.is_finite() && a.sigma > 0.0 && a.sigma <= 1.0) {
+        return Err(format!("--sigma {}: must be in (0, 1]", a.sigma));
+    }
+    let terrain_names: Vec<String> = a
+        .terrains
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .collect();
+    let mut terrains = Vec::new();
+    for t in &terrain_names {
+        terrains.push(
+            t.parse::<Terrain>()
+                .map_err(|e| format!("--terrains {t}: {e}"))?,
+        );
+    }
+    if terrains.is_empty() {
+        return Err("--terrains: give at least one terrain".into());
+    }
+    let body = body_config(a.body.as_deref())?;
+    let p = prepare(&a.file)?;
+    let checked = p
+        .front
+        .checked
+        .as_ref()
+        .ok_or("the network did not check")?;
+    let tun = &p.compiled.tunables;
+    if tun.is_empty() {
+        return Err(format!(
+            "{}: the network has no tune(...) values to search",
+            a.file.display()
+        ));
+    }
+    let reference = GaitReference::locate(a.gait_reference.as_deref())
+        .and_then(|r| GaitReference::load(&r).ok());
+    if reference.is_none() {
+        eprintln!("note: no gait reference found; the gait-shape stage scores only stance and knee timing");
+    }
+    let problem = Problem {
+        checked,
+        lo: tun.iter().map(|t| t.lo).collect(),
+        hi: tun.iter().map(|t| t.hi).collect(),
+        terrains,
+        body,
+        duration: a.duration,
+        reference,
+    };
+    let paths: Vec<String> = tun.iter().map(|t| t.path.clone()).collect();
+    let hash = p.canon.hash.clone();
+    let seed = a.seed.unwrap_or(p.compiled.spec.seed);
+
+    let (mut es, mut wall_before) = if a.resume {
+        let text = std::fs::read_to_string(&a.checkpoint)
+            .map_err(|e| format!("{}: {e}", a.checkpoint.display()))?;
+        let ck: Checkpoint = serde_json::from_str(&text)
+            .map_err(|e| format!("{}: not a tune checkpoint: {e}", a.checkpoint.display()))?;
+        if ck.format != FORMAT {
+            return Err(format!(
+                "{}: format `{}`, expected `{FORMAT}`",
+                a.checkpoint.display(),
+                ck.format
+            ));
+        }
+        if ck.network_hash != hash || ck.tunables != paths {
+            return Err(format!(
+                "{}: the checkpoint is of another network (hash or tunables differ)",
+                a.checkpoint.display()
+            ));
+        }
+        if ck.terrains != terrain_names || ck.duration != a.duration {
+            return Err(format!(
+                "{}: the checkpoint scored on {} for {} s; resume with the same --terrains and --duration",
+                a.checkpoint.display(),
+                ck.terrains.join(","),
+                ck.duration
+            ));
+        }
+        (
+            Cmaes::from_state(ck.cmaes).map_err(|e| format!("{}: {e}", a.checkpoint.display()))?,
+            ck.wall_s,
+        )
+    } else {
+        let x0: Vec<f64> = tun
+            .iter()
+            .map(|t| {
+                if t.hi > t.lo {
+                    (t.init - t.lo) / (t.hi - t.lo)
+                } else {
+                    0.5
+                }
+            })
+            .collect();
+        let lambda = a
+            .population
+            .unwrap_or_else(|| default_population(x0.len()))
+            .max(2);
+        (Cmaes::new(&x0, a.sigma, lambda, seed), 0.0)
+    };
+
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| format!("cannot start worker threads: {e}"))?;
+    let start_gen = es.state().generation;
+    let bar = if a.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::new(a.generations.saturating_sub(start_gen));
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "tune [{bar:30}] gen {pos}/{len} {msg} ({elapsed}, eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    };
+    eprintln!(
+        "tuning {} parameters of {}: population {}, seed {}, {} s rollouts on {}",
+        paths.len(),
+        a.file.display(),
+        es.state().lambda,
+        es.state().seed,
+        a.duration,
+        terrain_names.join(",")
+    );
+    let started = Instant::now();
+    while es.state().generation < a.generations {
+        let gen_best =
+            es.step(|xs| pool.install(|| xs.par_iter().map(|x| problem.cost(x)).collect()));
+        let wall = wall_before + started.elapsed().as_secs_f64();
+        let ck = Checkpoint {
+            format: FORMAT.into(),
+            network_hash: hash.clone(),
+            tunables: paths.clone(),
+            terrains: terrain_names.clone(),
+            duration: a.duration,
+            wall_s: wall,
+            cmaes: es.state().clone(),
+        };
+        let json = serde_json::to_string_pretty(&ck).map_err(|e| e.to_string())?;
+        crate::cli::write_atomic(&a.checkpoint, json.as_bytes())?;
+        let best = es.best().map_or(f64::INFINITY, |b| b.cost);
+        bar.set_message(format!(
+            "best {best:.2} (this gen {gen_best:.2}, sigma {:.3})",
+            es.state().sigma
+        ));
+        bar.inc(1);
+        if a.quiet {
+            eprintln!(
+                "gen {} best {best:.3} gen {gen_best:.3} sigma {:.4}",
+                es.state().generation,
+                es.state().sigma
+            );
+        }
+    }
+    bar.finish_and_clear();
+    wall_before += started.elapsed().as_secs_f64();
+
+    let Some(best) = es.best() else {
+        return Err("no generation was run (already at --generations?)".into());
+    };
+    let values = problem.si(&best.x);
+    let out_path = a
+        .output
+        .clone()
+        .unwrap_or_else(|| a.file.with_extension("tuned.snn"));
+    write_tuned(
+        &a.file,
+        &out_path,
+        checked,
+        &values,
+        a,
+        es.state(),
+        best.cost,
+        wall_before,
+    )?;
+    eprintln!(
+        "best cost {:.3} after {} generations, {} evaluations, {:.0} s; wrote {}",
+        best.cost,
+        es.state().generation,
+        es.state().evaluations,
+        wall_before,
+        out_path.display()
+    );
+    for (t, v) in tun.iter().zip(&values) {
+        eprintln!("  {} = {v:.6e} {}", t.path, t.unit);
+    }
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn write_tuned(
+    file: &Path,
+    out: &Path,
+    checked: &spinal_net::CheckedNetwork,
+    values: &[f64],
+    a: &Args,
+    st: &CmaesState,
+    cost: f64,
+    wall: f64,
+) -> Result<(), String> {
+    let mut sources = spinal_syntax::source::SourceMap::new();
+    let (program, _) = spinal_syntax::load(file, &mut sources);
+    let program = program.ok_or_else(|| format!("{}: cannot reload", file.display()))?;
+    let asts: Vec<spinal_syntax::ast::Ast> = program.files.iter().map(|f| f.ast.clone()).collect();
+    let texts = spinal_net::retune_source(&asts, checked, values)?;
+    if texts.len() > 1 {
+        let originals: Vec<String> = asts.iter().map(spinal_syntax::print).collect();
+        if texts[1..] != originals[1..] {
+            return Err(
+                "some tune(...) values live in included files; only the root file can be written"
+                    .into(),
+            );
+        }
+    }
+    let header = format!(
+        "// Tuned by: spinal tune {} --generations {} --seed {} --duration {} --terrains {} (population {}, sigma0 {})\n\
+         // {} evaluations, {:.0} s wall time, best staged cost {:.3}.\n",
+        file.display(),
+        a.generations,
+        st.seed,
+        a.duration,
+        a.terrains,
+        st.lambda,
+        a.sigma,
+        st.evaluations,
+        wall,
+        cost
+    );
+    let mut text = header;
+    text.push_str(&texts[0]);
+    crate::cli::write_atomic(out, text.as_bytes())
+}

@@ -1,0 +1,604 @@
+//! The coupling loop (see the module docs of [`crate::sim`] for the exchange order).
+
+use super::gait::ContactLog;
+use super::trace::Trace;
+use spinal_body::{Biped, BodyConfig, BodyError, MuscleId, SensorId, Terrain};
+use spinal_kernel::{
+    Divergence, InputId, Kernel, NetworkSpec, NeuronId, OutputId, SpecError, Transfer,
+};
+use std::fmt;
+use std::time::Instant;
+
+/// Which body sensor feeds which kernel input, and which motoneuron output drives which
+/// muscle. Built from the names the network file binds; nothing else crosses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Wiring {
+    /// Sensor → input, in the network's input order.
+    pub inputs: Vec<(SensorId, InputId)>,
+    /// Output → muscle, in the network's output order.
+    pub outputs: Vec<(MuscleId, OutputId)>,
+    /// Per output: the network's own potential → activation map, or `None` for the body's
+    /// stimulus–tension sigmoid.
+    pub transfers: Vec<Option<Transfer>>,
+}
+
+impl Wiring {
+    /// [`Wiring::from_names`] for a compiled network (its inputs, outputs and output maps).
+    ///
+    /// # Errors
+    /// As [`Wiring::from_names`].
+    pub fn from_compiled(c: &spinal_net::CompiledKernel) -> Result<Wiring, SimError> {
+        let mut w = Wiring::from_names(&c.inputs, &c.outputs)?;
+        for (slot, t) in w.transfers.iter_mut().zip(&c.output_transfers) {
+            *slot = *t;
+        }
+        Ok(w)
+    }
+
+    /// Resolves flattened sensor and muscle names (`heel_contact[L]`, `hip_flexor[R]`).
+    ///
+    /// # Errors
+    /// [`SimError::Interface`] naming every sensor or muscle the biped does not have: the
+    /// network was written for another body (a declared interface) and cannot be run on it.
+    pub fn from_names(
+        inputs: &[(String, InputId)],
+        outputs: &[(String, OutputId)],
+    ) -> Result<Wiring, SimError> {
+        let mut unknown = Vec::new();
+        let mut w = Wiring {
+            inputs: Vec::with_capacity(inputs.len()),
+            outputs: Vec::with_capacity(outputs.len()),
+            transfers: vec![None; outputs.len()],
+        };
+        for (name, id) in inputs {
+            match SensorId::from_name(name) {
+                Some(s) => w.inputs.push((s, *id)),
+                None => unknown.push(format!("sensor `{name}`")),
+            }
+        }
+        for (name, id) in outputs {
+            match MuscleId::from_name(name) {
+                Some(m) => w.outputs.push((m, *id)),
+                None => unknown.push(format!("muscle `{name}`")),
+            }
+        }
+        if unknown.is_empty() {
+            Ok(w)
+        } else {
+            Err(SimError::Interface(unknown))
+        }
+    }
+}
+
+/// Lesions for experiments: cut afferents deliver 0 to the network; silenced motoneurons
+/// leave their muscles at zero activation. The default is the intact loop.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Lesion {
+    /// Sensors whose value never reaches the network (their inputs get 0).
+    pub cut_sensors: Vec<SensorId>,
+    /// Every muscle gets zero activation whatever the network does.
+    pub silence_motors: bool,
+}
+
+/// What to run and record.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOptions {
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Record a trace row every this many physics steps (10: every 10 ms).
+    pub record_every: u32,
+    /// Record a pose every this many physics steps (0: never).
+    pub pose_every: u32,
+    /// Neurons whose potentials are recorded and whose spike times are kept.
+    pub probes: Vec<(String, NeuronId)>,
+}
+
+impl Default for RunOptions {
+    fn default() -> RunOptions {
+        RunOptions {
+            duration: 10.0,
+            record_every: 10,
+            pose_every: 50,
+            probes: Vec::new(),
+        }
+    }
+}
+
+/// Why the loop could not be built or could not go on.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimError {
+    /// The network binds sensors or muscles the biped does not have.
+    Interface(Vec<String>),
+    /// The body description or terrain is not usable.
+    Body(BodyError),
+    /// The network spec was refused by the kernel.
+    Spec(SpecError),
+    /// The body step is not a whole multiple of the network step.
+    Steps {
+        /// Body step, s.
+        body_dt: f64,
+        /// Network step, s.
+        net_dt: f64,
+    },
+    /// The network diverged.
+    Diverged(Divergence),
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimError::Interface(names) => write!(
+                f,
+                "the network binds {} that the biped does not have; it declares another body and cannot be run on the biped",
+                names.join(", ")
+            ),
+            SimError::Body(e) => write!(f, "{e}"),
+            SimError::Spec(e) => write!(f, "the compiled network was refused: {e}"),
+            SimError::Steps { body_dt, net_dt } => write!(
+                f,
+                "the body step ({} ms) is not a whole multiple of the network step ({} ms)",
+                body_dt * 1e3,
+                net_dt * 1e3
+            ),
+            SimError::Diverged(d) => write!(f, "the network diverged: {d}"),
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+/// The two sides of the exchange, so that the order of events can be tested without rapier.
+pub(crate) trait Plant {
+    fn sensor(&self, id: SensorId) -> f64;
+    fn set_motor_voltage(&mut self, id: MuscleId, v: f64);
+    fn set_activation(&mut self, id: MuscleId, a: f64);
+    fn step(&mut self);
+}
+
+impl Plant for Biped {
+    fn sensor(&self, id: SensorId) -> f64 {
+        Biped::sensor(self, id)
+    }
+    fn set_motor_voltage(&mut self, id: MuscleId, v: f64) {
+        Biped::set_motor_voltage(self, id, v);
+    }
+    fn set_activation(&mut self, id: MuscleId, a: f64) {
+        Biped::set_activation(self, id, a);
+    }
+    fn step(&mut self) {
+        Biped::step(self);
+    }
+}
+
+/// One physics step of the exchange, in the documented order. `acc` is scratch space of
+/// one slot per output; `on_kernel_step` sees the kernel after each of its steps.
+pub(crate) fn exchange<P: Plant>(
+    kernel: &mut Kernel,
+    plant: &mut P,
+    wiring: &Wiring,
+    lesion: &Lesion,
+    substeps: u32,
+    acc: &mut [f64],
+    mut on_kernel_step: impl FnMut(&Kernel),
+) -> Result<(), Divergence> {
+    // 1. Sensors → inputs (raw values).
+    for &(s, i) in &wiring.inputs {
+        let raw = if lesion.cut_sensors.contains(&s) {
+            0.0
+        } else {
+            plant.sensor(s)
+        };
+        kernel.set_input(i, raw);
+    }
+    // 2. The network advances over the physics step; motoneuron potentials are averaged.
+    acc.fill(0.0);
+    for _ in 0..substeps {
+        kernel.step()?;
+        for (a, &(_, o)) in acc.iter_mut().zip(&wiring.outputs) {
+            *a += kernel.output(o);
+        }
+        on_kernel_step(kernel);
+    }
+    // 3. Motoneuron potentials → muscles.
+    let inv = 1.0 / f64::from(substeps);
+    for ((a, &(m, _)), t) in acc.iter().zip(&wiring.outputs).zip(&wiring.transfers) {
+        if lesion.silence_motors {
+            plant.set_activation(m, 0.0);
+        } else if let Some(t) = t {
+            plant.set_activation(m, t.apply(a * inv));
+        } else {
+            plant.set_motor_voltage(m, a * inv);
+        }
+    }
+    // 4. Physics.
+    plant.step();
+    Ok(())
+}
+
+/// The result of [`ClosedLoop::run`].
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// Whether the body fell before the end.
+    pub fell: bool,
+    /// Simulated time until the fall or the end, s.
+    pub walked_s: f64,
+    /// Wall-clock time of the loop, s.
+    pub wall_s: f64,
+    /// Pelvis x at the start and at the end, m.
+    pub x_start: f64,
+    /// Pelvis x at the end, m.
+    pub x_end: f64,
+    /// The recording.
+    pub trace: Trace,
+    /// Contact events at the full physics rate.
+    pub(crate) contacts: ContactLog,
+}
+
+impl Outcome {
+    /// Heel-strike times of the left and right leg, s.
+    #[must_use]
+    pub fn heel_strikes(&self) -> [&[f64]; 2] {
+        [&self.contacts.strikes[0], &self.contacts.strikes[1]]
+    }
+}
+
+/// A compiled network coupled to the biped.
+pub struct ClosedLoop {
+    kernel: Kernel,
+    body: Biped,
+    wiring: Wiring,
+    lesion: Lesion,
+    substeps: u32,
+    acc: Vec<f64>,
+}
+
+impl ClosedLoop {
+    /// Builds the kernel from `spec`, the body from `body` on `terrain`, and checks that the
+    /// body step is a whole number of network steps.
+    ///
+    /// # Errors
+    /// A [`SimError`] naming what is wrong.
+    pub fn new(
+        spec: &NetworkSpec,
+        wiring: Wiring,
+        body: &BodyConfig,
+        terrain: &Terrain,
+    ) -> Result<ClosedLoop, SimError> {
+        let kernel = Kernel::new(spec).map_err(SimError::Spec)?;
+        let body = Biped::new(body, terrain).map_err(SimError::Body)?;
+        let ratio = body.dt() / kernel.dt();
+        let substeps = ratio.round();
+        if !(substeps >= 1.0 && (ratio - substeps).abs() < 1e-6) {
+            return Err(SimError::Steps {
+                body_dt: body.dt(),
+                net_dt: kernel.dt(),
+            });
+        }
+        let acc = vec![0.0; wiring.outputs.len()];
+        Ok(ClosedLoop {
+            kernel,
+            body,
+            wiring,
+            lesion: Lesion::default(),
+            substeps: substeps as u32,
+            acc,
+        })
+    }
+
+    /// Applies a lesion for the rest of the run.
+    pub fn set_lesion(&mut self, lesion: Lesion) {
+        self.lesion = lesion;
+    }
+
+    /// The body.
+    #[must_use]
+    pub fn body(&self) -> &Biped {
+        &self.body
+    }
+
+    /// The network.
+    #[must_use]
+    pub fn kernel(&self) -> &Kernel {
+        &self.kernel
+    }
+
+    /// Kernel steps per physics step.
+    #[must_use]
+    pub fn substeps(&self) -> u32 {
+        self.substeps
+    }
+
+    /// One physics step of the exchange.
+    ///
+    /// # Errors
+    /// [`SimError::Diverged`] when the network diverges.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        exchange(
+            &mut self.kernel,
+            &mut self.body,
+            &self.wiring,
+            &self.lesion,
+            self.substeps,
+            &mut self.acc,
+            |_| {},
+        )
+        .map_err(SimError::Diverged)
+    }
+
+    /// Runs for `opts.duration` or until the body falls, recording as asked. `progress` is
+    /// called about every simulated second with the simulated time.
+    ///
+    /// # Errors
+    /// [`SimError::Diverged`] when the network diverges.
+    pub fn run(
+        &mut self,
+        opts: &RunOptions,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Outcome, SimError> {
+        let start = Instant::now();
+        let dt = self.body.dt();
+        let total = (opts.duration / dt).round().max(0.0) as u64;
+        let record_every = u64::from(opts.record_every.max(1));
+        let pose_every = u64::from(opts.pose_every);
+        let mut trace = Trace::new(opts.probes.iter().map(|(n, _)| n.clone()).collect());
+        let mut contacts = ContactLog::new(self.body.total_mass() * 9.81);
+        let probe_ids: Vec<NeuronId> = opts.probes.iter().map(|&(_, id)| id).collect();
+        let mut probe_spikes: Vec<Vec<f64>> = vec![Vec::new(); probe_ids.len()];
+        let x_start = self.body.pelvis().0;
+        let t0 = self.body.time();
+        self.record(&mut trace, &probe_ids, pose_every > 0);
+        contacts.push(self.body.time(), &self.body);
+        let mut fell = false;
+        let per_second = (1.0 / dt).round().max(1.0) as u64;
+        for k in 1..=total {
+            let track = !probe_ids.is_empty();
+            exchange(
+                &mut self.kernel,
+                &mut self.body,
+                &self.wiring,
+                &self.lesion,
+                self.substeps,
+                &mut self.acc,
+                |kern| {
+                    if track {
+                        for &s in kern.spikes() {
+                            for (slot, &p) in probe_spikes.iter_mut().zip(&probe_ids) {
+                                if p == s {
+                                    slot.push(kern.time());
+                                }
+                            }
+                        }
+                    }
+                },
+            )
+            .map_err(SimError::Diverged)?;
+            contacts.push(self.body.time(), &self.body);
+            let fallen = self.body.fallen();
+            if k % record_every == 0 || fallen || k == total {
+                let pose = pose_every > 0 && (k % pose_every == 0 || fallen || k == total);
+                self.record(&mut trace, &probe_ids, pose);
+            }
+            if k % per_second == 0 {
+                progress(self.body.time() - t0);
+            }
+            if fallen {
+                fell = true;
+                break;
+            }
+        }
+        trace.probe_spikes = probe_spikes;
+        Ok(Outcome {
+            fell,
+            walked_s: self.body.time() - t0,
+            wall_s: start.elapsed().as_secs_f64(),
+            x_start,
+            x_end: self.body.pelvis().0,
+            trace,
+            contacts,
+        })
+    }
+
+    fn record(&self, trace: &mut Trace, probes: &[NeuronId], pose: bool) {
+        let b = &self.body;
+        let heel = |s| b.sensor(SensorId::of("heel_contact", s).expect("biped sensor"));
+        let toe = |s| b.sensor(SensorId::of("toe_contact", s).expect("biped sensor"));
+        use spinal_body::Side::{L, R};
+        trace.time.push(b.time());
+        let (x, y, pitch, vx) = b.pelvis();
+        trace.pelvis.push([x, y, pitch, vx]);
+        trace.joint_angles.push(b.joint_angles());
+        trace.contacts.push([[heel(L), toe(L)], [heel(R), toe(R)]]);
+        trace.tensions.push(b.muscle_tensions().to_vec());
+        trace
+            .activations
+            .push(MuscleId::all().map(|m| b.activation(m)).collect());
+        trace
+            .potentials
+            .push(probes.iter().map(|&p| self.kernel.voltage(p)).collect());
+        if pose {
+            trace.poses.push(b.pose());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use spinal_kernel::{InputSpec, NeuronSpec, OutputSpec};
+
+    /// A plant that logs every call and the kernel time is not visible to it, so the log
+    /// holds the sequence only; the test checks the kernel time separately.
+    struct Log {
+        events: Vec<String>,
+        heel: f64,
+    }
+
+    impl Plant for Log {
+        fn sensor(&self, id: SensorId) -> f64 {
+            let _ = id;
+            self.heel
+        }
+        fn set_motor_voltage(&mut self, id: MuscleId, v: f64) {
+            self.events.push(format!("motor {} {v:.6}", id.name()));
+        }
+        fn set_activation(&mut self, id: MuscleId, a: f64) {
+            self.events.push(format!("activation {} {a}", id.name()));
+        }
+        fn step(&mut self) {
+            self.events.push("step".into());
+        }
+    }
+
+    /// One graded neuron: an input current pushes its potential up; it is also the output.
+    fn one_neuron() -> NetworkSpec {
+        let mut n = NeuronSpec::lif(10e-9, 1e-6, -0.06, -0.06, -0.05, 0.002);
+        n.spiking = false;
+        NetworkSpec {
+            dt: 1e-4,
+            seed: 0,
+            neurons: vec![n],
+            classes: vec![],
+            spiking: vec![],
+            graded: vec![],
+            electrical: vec![],
+            inputs: vec![InputSpec {
+                neuron: NeuronId(0),
+                transfer: Transfer::Linear {
+                    gain: 1e-9,
+                    offset: 0.0,
+                },
+            }],
+            outputs: vec![OutputSpec {
+                neuron: NeuronId(0),
+            }],
+        }
+    }
+
+    fn wiring() -> Wiring {
+        Wiring::from_names(
+            &[("heel_contact[L]".into(), InputId(0))],
+            &[("hip_flexor[L]".into(), OutputId(0))],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn exchange_order_is_sensors_network_motors_physics() {
+        let spec = one_neuron();
+        let mut k = Kernel::new(&spec).unwrap();
+        let mut plant = Log {
+            events: vec![],
+            heel: 5.0,
+        };
+        let mut acc = vec![0.0];
+        let mut during = Vec::new();
+        exchange(
+            &mut k,
+            &mut plant,
+            &wiring(),
+            &Lesion::default(),
+            10,
+            &mut acc,
+            |kern| during.push(kern.input_current(InputId(0))),
+        )
+        .unwrap();
+        // The sensor was set before the first kernel step: every kernel step saw 5 nA.
+        assert_eq!(during.len(), 10);
+        assert!(during.iter().all(|&i| (i - 5e-9).abs() < 1e-18));
+        // The motor command came after all ten kernel steps, then the physics step.
+        assert_eq!(plant.events.len(), 2);
+        assert!(
+            plant.events[0].starts_with("motor hip_flexor[L]"),
+            "{:?}",
+            plant.events
+        );
+        assert_eq!(plant.events[1], "step");
+        assert!((k.time() - 1e-3).abs() < 1e-12);
+        // The voltage sent is the mean of the ten kernel steps: strictly between rest and
+        // the potential at the end (the neuron charges monotonically from rest).
+        let v: f64 = plant.events[0].rsplit(' ').next().unwrap().parse().unwrap();
+        assert!(
+            v > -0.06 && v < k.voltage(NeuronId(0)),
+            "mean {v}, end {}",
+            k.voltage(NeuronId(0))
+        );
+    }
+
+    #[test]
+    fn sensor_change_reaches_network_one_physics_step_later() {
+        let spec = one_neuron();
+        let mut k = Kernel::new(&spec).unwrap();
+        let mut plant = Log {
+            events: vec![],
+            heel: 0.0,
+        };
+        let mut acc = vec![0.0];
+        exchange(
+            &mut k,
+            &mut plant,
+            &wiring(),
+            &Lesion::default(),
+            10,
+            &mut acc,
+            |_| {},
+        )
+        .unwrap();
+        // The plant's sensor changes during (after) that physics step ...
+        plant.heel = 7.0;
+        // ... the network saw 0 for the whole first step and sees 7 N only in the next one.
+        let mut seen = Vec::new();
+        exchange(
+            &mut k,
+            &mut plant,
+            &wiring(),
+            &Lesion::default(),
+            10,
+            &mut acc,
+            |kern| seen.push(kern.input_current(InputId(0))),
+        )
+        .unwrap();
+        assert!(seen.iter().all(|&i| (i - 7e-9).abs() < 1e-18));
+    }
+
+    #[test]
+    fn lesions_cut_sensors_and_silence_motors() {
+        let spec = one_neuron();
+        let mut k = Kernel::new(&spec).unwrap();
+        let mut plant = Log {
+            events: vec![],
+            heel: 9.0,
+        };
+        let mut acc = vec![0.0];
+        let lesion = Lesion {
+            cut_sensors: vec![SensorId::from_name("heel_contact[L]").unwrap()],
+            silence_motors: true,
+        };
+        exchange(
+            &mut k,
+            &mut plant,
+            &wiring(),
+            &lesion,
+            10,
+            &mut acc,
+            |kern| {
+                assert_eq!(kern.input_current(InputId(0)), 0.0);
+            },
+        )
+        .unwrap();
+        assert_eq!(plant.events[0], "activation hip_flexor[L] 0");
+    }
+
+    #[test]
+    fn unknown_names_are_an_interface_error() {
+        let e = Wiring::from_names(
+            &[("foot_contact".into(), InputId(0))],
+            &[("biceps".into(), OutputId(0))],
+        )
+        .unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("sensor `foot_contact`") && msg.contains("muscle `biceps`"),
+            "{msg}"
+        );
+    }
+}

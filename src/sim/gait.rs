@@ -1,0 +1,462 @@
+//! Gait metrics from a run: heel strikes, strides, stance, knee timing, and joint angles
+//! against the human reference.
+//!
+//! * A **heel strike** is the heel contact force of a leg rising above 5 % of body weight
+//!   after having been below 1 % (hysteresis), at least 0.25 s after that leg's previous
+//!   strike (so a bouncing heel is one strike).
+//! * A **stride** of a leg runs from one of its heel strikes to the next; strides shorter
+//!   than 0.3 s or longer than 3 s are not gait and are dropped. The first stride of each
+//!   leg is a launch transient and is dropped when the leg has more than one.
+//! * A leg is in **stance** while its heel + toe force is above 5 % of body weight, until
+//!   it falls below 1 % (same hysteresis). The stance fraction is the stance time inside a
+//!   stride over its duration.
+//! * The **knee peak flexion phase** is the time of the largest knee flexion within a
+//!   stride, as a fraction of the stride.
+//! * **Joint-angle shape**: each stride's hip, knee and ankle angles are resampled to 101
+//!   points (0–100 % of the cycle), averaged over all strides of both legs, and compared
+//!   with the reference mean curve: Pearson correlation and RMS difference (degrees).
+
+use super::trace::Trace;
+use spinal_body::{Biped, SensorId, Side};
+use std::path::{Path, PathBuf};
+
+const ON_FRACTION: f64 = 0.05;
+const OFF_FRACTION: f64 = 0.01;
+const MIN_STRIKE_INTERVAL: f64 = 0.25;
+const MIN_STRIDE: f64 = 0.3;
+const MAX_STRIDE: f64 = 3.0;
+
+/// Contact events of both legs at the full physics rate.
+#[derive(Clone, Debug)]
+pub(crate) struct ContactLog {
+    on: f64,
+    off: f64,
+    heel_ids: [SensorId; 2],
+    toe_ids: [SensorId; 2],
+    heel_down: [bool; 2],
+    foot_down: [bool; 2],
+    /// Heel-strike times per leg, s.
+    pub(crate) strikes: [Vec<f64>; 2],
+    /// Stance intervals per leg `[on, off)`, s; an open one has `off = +∞` until it closes.
+    pub(crate) stance: [Vec<(f64, f64)>; 2],
+}
+
+impl ContactLog {
+    pub(crate) fn new(body_weight: f64) -> ContactLog {
+        let id = |q: &str, s| SensorId::of(q, s).expect("the biped has this sensor");
+        ContactLog {
+            on: ON_FRACTION * body_weight,
+            off: OFF_FRACTION * body_weight,
+            heel_ids: [id("heel_contact", Side::L), id("heel_contact", Side::R)],
+            toe_ids: [id("toe_contact", Side::L), id("toe_contact", Side::R)],
+            heel_down: [true; 2],
+            foot_down: [false; 2],
+            strikes: [Vec::new(), Vec::new()],
+            stance: [Vec::new(), Vec::new()],
+        }
+    }
+
+    pub(crate) fn push(&mut self, t: f64, body: &Biped) {
+        for leg in 0..2 {
+            let heel = body.sensor(self.heel_ids[leg]);
+            let toe = body.sensor(self.toe_ids[leg]);
+            self.observe(leg, t, heel, toe);
+        }
+    }
+
+    fn observe(&mut self, leg: usize, t: f64, heel: f64, toe: f64) {
+        if self.heel_down[leg] {
+            if heel < self.off {
+                self.heel_down[leg] = false;
+            }
+        } else if heel > self.on {
+            self.heel_down[leg] = true;
+            let last = self.strikes[leg]
+                .last()
+                .copied()
+                .unwrap_or(f64::NEG_INFINITY);
+            if t - last >= MIN_STRIKE_INTERVAL {
+                self.strikes[leg].push(t);
+            }
+        }
+        let f = heel + toe;
+        if self.foot_down[leg] {
+            if f < self.off {
+                self.foot_down[leg] = false;
+                if let Some(last) = self.stance[leg].last_mut() {
+                    last.1 = t;
+                }
+            }
+        } else if f > self.on {
+            self.foot_down[leg] = true;
+            self.stance[leg].push((t, f64::INFINITY));
+        }
+    }
+
+    fn stance_within(&self, leg: usize, a: f64, b: f64) -> f64 {
+        self.stance[leg]
+            .iter()
+            .map(|&(on, off)| (off.min(b) - on.max(a)).max(0.0))
+            .sum()
+    }
+}
+
+/// The human reference: mean hip, knee and ankle angles over 0–100 % of the gait cycle,
+/// degrees (clinical convention), 101 points.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GaitReference {
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// Hip flexion, degrees.
+    pub hip: Vec<f64>,
+    /// Knee flexion, degrees.
+    pub knee: Vec<f64>,
+    /// Ankle dorsiflexion, degrees.
+    pub ankle: Vec<f64>,
+}
+
+/// Why the reference could not be read.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReferenceError(pub String);
+
+impl std::fmt::Display for ReferenceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// The file name of the reference inside its folder.
+const REFERENCE_FILE: &str = "scone_norm_gait_101pt.csv";
+
+impl GaitReference {
+    /// Reads the reference CSV (`gait_cycle_pct`, `hip_flexion_deg_mean`,
+    /// `knee_flexion_deg_mean`, `ankle_dorsiflexion_deg_mean` columns, 101 rows). `path` is
+    /// the file or the folder holding it.
+    ///
+    /// # Errors
+    /// A message naming the file and what is wrong.
+    pub fn load(path: &Path) -> Result<GaitReference, ReferenceError> {
+        let file = if path.is_dir() {
+            path.join(REFERENCE_FILE)
+        } else {
+            path.to_path_buf()
+        };
+        let text = std::fs::read_to_string(&file)
+            .map_err(|e| ReferenceError(format!("{}: {e}", file.display())))?;
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines
+            .next()
+            .unwrap_or("")
+            .split(',')
+            .map(str::trim)
+            .collect();
+        let col = |name: &str| {
+            header
+                .iter()
+                .position(|h| *h == name)
+                .ok_or_else(|| ReferenceError(format!("{}: no `{name}` column", file.display())))
+        };
+        let (ch, ck, ca) = (
+            col("hip_flexion_deg_mean")?,
+            col("knee_flexion_deg_mean")?,
+            col("ankle_dorsiflexion_deg_mean")?,
+        );
+        let mut r = GaitReference {
+            path: file.clone(),
+            hip: Vec::new(),
+            knee: Vec::new(),
+            ankle: Vec::new(),
+        };
+        for (n, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+            let get = |c: usize| -> Result<f64, ReferenceError> {
+                cells
+                    .get(c)
+                    .and_then(|s| s.parse::<f64>().ok())
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| {
+                        ReferenceError(format!(
+                            "{}:{}: not a number in column {}",
+                            file.display(),
+                            n + 2,
+                            c + 1
+                        ))
+                    })
+            };
+            r.hip.push(get(ch)?);
+            r.knee.push(get(ck)?);
+            r.ankle.push(get(ca)?);
+        }
+        if r.hip.len() != 101 {
+            return Err(ReferenceError(format!(
+                "{}: {} rows, expected 101 (0..100 %)",
+                file.display(),
+                r.hip.len()
+            )));
+        }
+        Ok(r)
+    }
+
+    /// Finds the reference: `explicit` if given, else `$SPINAL_GAIT_REFERENCE`, else
+    /// `../shared/gait-reference` beside the repository, else beside the working directory.
+    /// `None` when none of them exists.
+    #[must_use]
+    pub fn locate(explicit: Option<&Path>) -> Option<PathBuf> {
+        if let Some(p) = explicit {
+            return Some(p.to_path_buf());
+        }
+        if let Some(p) = std::env::var_os("SPINAL_GAIT_REFERENCE") {
+            return Some(PathBuf::from(p));
+        }
+        let candidates = [
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/gait-reference"),
+            PathBuf::from("../shared/gait-reference"),
+        ];
+        candidates
+            .into_iter()
+            .find(|p| p.join(REFERENCE_FILE).is_file())
+    }
+}
+
+/// Gait numbers of one run; `None` where the run has no complete stride to measure.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GaitMetrics {
+    /// Heel strikes per leg (left, right).
+    pub heel_strikes: [usize; 2],
+    /// Strides measured (both legs).
+    pub strides: usize,
+    /// Mean stride period, s.
+    pub stride_period_s: Option<f64>,
+    /// Steps per minute (two steps per stride).
+    pub cadence_steps_per_min: Option<f64>,
+    /// Mean stance fraction of the stride.
+    pub stance_fraction: Option<f64>,
+    /// Mean phase of the knee's peak flexion in the stride, 0..1.
+    pub knee_peak_flexion_phase: Option<f64>,
+    /// Mean hip, knee, ankle curves over the cycle (101 points), degrees.
+    pub mean_cycle_deg: Option<[Vec<f64>; 3]>,
+    /// Correlation with the reference, hip, knee, ankle.
+    pub correlation: Option<[f64; 3]>,
+    /// RMS difference from the reference, hip, knee, ankle, degrees.
+    pub rms_deg: Option<[f64; 3]>,
+}
+
+/// Linear interpolation of `ys(ts)` at `t` (`ts` increasing).
+fn interp(ts: &[f64], ys: impl Fn(usize) -> f64, t: f64) -> f64 {
+    let i = ts.partition_point(|&x| x <= t);
+    if i == 0 {
+        return ys(0);
+    }
+    if i >= ts.len() {
+        return ys(ts.len() - 1);
+    }
+    let (t0, t1) = (ts[i - 1], ts[i]);
+    let w = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+    ys(i - 1) * (1.0 - w) + ys(i) * w
+}
+
+fn pearson(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let ma = a.iter().sum::<f64>() / n;
+    let mb = b.iter().sum::<f64>() / n;
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        sab += (x - ma) * (y - mb);
+        saa += (x - ma) * (x - ma);
+        sbb += (y - mb) * (y - mb);
+    }
+    if saa == 0.0 || sbb == 0.0 {
+        0.0
+    } else {
+        sab / (saa * sbb).sqrt()
+    }
+}
+
+fn rms(a: &[f64], b: &[f64]) -> f64 {
+    (a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / a.len() as f64).sqrt()
+}
+
+/// Computes the metrics of a run from its contact log and trace.
+pub(crate) fn metrics(
+    contacts: &ContactLog,
+    trace: &Trace,
+    reference: Option<&GaitReference>,
+) -> GaitMetrics {
+    let mut m = GaitMetrics {
+        heel_strikes: [contacts.strikes[0].len(), contacts.strikes[1].len()],
+        ..GaitMetrics::default()
+    };
+    let mut periods = Vec::new();
+    let mut stances = Vec::new();
+    let mut knee_phases = Vec::new();
+    let mut sums = [vec![0.0; 101], vec![0.0; 101], vec![0.0; 101]];
+    let end = trace.time.last().copied().unwrap_or(0.0);
+    for leg in 0..2 {
+        let s = &contacts.strikes[leg];
+        let mut strides: Vec<(f64, f64)> = s
+            .windows(2)
+            .map(|w| (w[0], w[1]))
+            .filter(|(a, b)| (MIN_STRIDE..=MAX_STRIDE).contains(&(b - a)) && *b <= end)
+            .collect();
+        if strides.len() > 1 {
+            strides.remove(0);
+        }
+        for (a, b) in strides {
+            let p = b - a;
+            periods.push(p);
+            stances.push(contacts.stance_within(leg, a, b) / p);
+            // Knee peak within the stride, from the recorded samples.
+            let lo = trace.time.partition_point(|&t| t < a);
+            let hi = trace.time.partition_point(|&t| t < b);
+            if let Some(k) = (lo..hi).max_by(|&i, &j| {
+                trace.joint_angles[i][leg][1].total_cmp(&trace.joint_angles[j][leg][1])
+            }) {
+                knee_phases.push((trace.time[k] - a) / p);
+            }
+            for (j, sum) in sums.iter_mut().enumerate() {
+                for (q, slot) in sum.iter_mut().enumerate() {
+                    let t = a + p * q as f64 / 100.0;
+                    *slot += interp(&trace.time, |i| trace.joint_angles[i][leg][j], t).to_degrees();
+                }
+            }
+        }
+    }
+    let mean = |v: &[f64]| {
+        if v.is_empty() {
+            None
+        } else {
+            Some(v.iter().sum::<f64>() / v.len() as f64)
+        }
+    };
+    m.strides = periods.len();
+    m.stride_period_s = mean(&periods);
+    m.cadence_steps_per_min = m.stride_period_s.map(|p| 120.0 / p);
+    m.stance_fraction = mean(&stances);
+    m.knee_peak_flexion_phase = mean(&knee_phases);
+    if m.strides > 0 {
+        let n = m.strides as f64;
+        let cyc = sums.map(|s| s.iter().map(|v| v / n).collect::<Vec<f64>>());
+        if let Some(r) = reference {
+            let refs = [&r.hip, &r.knee, &r.ankle];
+            m.correlation = Some([0, 1, 2].map(|j| pearson(&cyc[j], refs[j])));
+            m.rms_deg = Some([0, 1, 2].map(|j| rms(&cyc[j], refs[j])));
+        }
+        m.mean_cycle_deg = Some(cyc);
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn log() -> ContactLog {
+        let id = |q: &str, s| SensorId::of(q, s).unwrap();
+        ContactLog {
+            on: 25.0,
+            off: 5.0,
+            heel_ids: [id("heel_contact", Side::L), id("heel_contact", Side::R)],
+            toe_ids: [id("toe_contact", Side::L), id("toe_contact", Side::R)],
+            heel_down: [true; 2],
+            foot_down: [false; 2],
+            strikes: [Vec::new(), Vec::new()],
+            stance: [Vec::new(), Vec::new()],
+        }
+    }
+
+    /// A synthetic gait: period 1 s, stance 0–0.6 s of each cycle (heel 0–0.4, toe 0.2–0.6),
+    /// knee peak at 0.72; the right leg half a cycle later.
+    fn synthetic(cycles: usize) -> (ContactLog, Trace) {
+        let mut c = log();
+        let mut tr = Trace::default();
+        let dt = 0.001;
+        let n = (cycles as f64 / dt) as usize;
+        for k in 0..=n {
+            let t = k as f64 * dt;
+            let mut angles = [[0.0; 4]; 2];
+            let mut contacts = [[0.0; 2]; 2];
+            for leg in 0..2 {
+                let ph = (t - 0.5 * leg as f64).rem_euclid(1.0);
+                let heel = if ph < 0.4 { 300.0 } else { 0.0 };
+                let toe = if (0.2..0.6).contains(&ph) { 300.0 } else { 0.0 };
+                c.observe(leg, t, heel, toe);
+                contacts[leg] = [heel, toe];
+                let d = (ph - 0.72).abs().min(1.0 - (ph - 0.72).abs());
+                angles[leg] = [0.3 * (std::f64::consts::TAU * ph).cos(), 1.0 - d, 0.1, 0.0];
+            }
+            if k % 10 == 0 {
+                tr.time.push(t);
+                tr.joint_angles.push(angles);
+                tr.contacts.push(contacts);
+            }
+        }
+        (c, tr)
+    }
+
+    #[test]
+    fn synthetic_gait_measures_what_it_was_made_of() {
+        let (c, tr) = synthetic(6);
+        let m = metrics(&c, &tr, None);
+        assert!(
+            m.heel_strikes[0] >= 5 && m.heel_strikes[1] >= 5,
+            "{:?}",
+            m.heel_strikes
+        );
+        assert!((m.stride_period_s.unwrap() - 1.0).abs() < 2e-3);
+        assert!((m.cadence_steps_per_min.unwrap() - 120.0).abs() < 0.3);
+        assert!(
+            (m.stance_fraction.unwrap() - 0.6).abs() < 5e-3,
+            "{:?}",
+            m.stance_fraction
+        );
+        assert!((m.knee_peak_flexion_phase.unwrap() - 0.72).abs() < 0.015);
+        assert!(m.correlation.is_none());
+    }
+
+    #[test]
+    fn shape_against_a_reference_made_of_the_same_curve() {
+        let (c, tr) = synthetic(6);
+        let hip: Vec<f64> = (0..101)
+            .map(|q| (0.3 * (std::f64::consts::TAU * q as f64 / 100.0).cos()).to_degrees())
+            .collect();
+        let r = GaitReference {
+            path: PathBuf::new(),
+            hip: hip.clone(),
+            knee: hip.iter().map(|v| -v).collect(),
+            ankle: vec![0.0; 101],
+        };
+        let m = metrics(&c, &tr, Some(&r));
+        let corr = m.correlation.unwrap();
+        assert!(corr[0] > 0.999, "{corr:?}");
+        assert!(m.rms_deg.unwrap()[0] < 0.5);
+        assert!(corr[1] < 0.0);
+    }
+
+    #[test]
+    fn bouncing_heel_is_one_strike() {
+        let mut c = log();
+        for k in 0..200 {
+            let t = k as f64 * 0.001;
+            let heel = if (k / 20) % 2 == 0 { 0.0 } else { 100.0 };
+            c.observe(0, t, heel, 0.0);
+        }
+        assert_eq!(c.strikes[0].len(), 1);
+    }
+
+    #[test]
+    fn reference_loads_when_present() {
+        let Some(p) = GaitReference::locate(None) else {
+            eprintln!("skipped: ../shared/gait-reference not found");
+            return;
+        };
+        let r = GaitReference::load(&p).unwrap();
+        assert!((r.hip[0] - 33.0).abs() < 1e-9);
+        assert!((r.knee[72] - 63.4).abs() < 0.5);
+    }
+
+    #[test]
+    fn reference_missing_is_an_error_naming_the_file() {
+        let e = GaitReference::load(Path::new("/nonexistent/ref.csv")).unwrap_err();
+        assert!(e.0.contains("/nonexistent/ref.csv"));
+    }
+}

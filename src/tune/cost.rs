@@ -1,0 +1,118 @@
+//! The staged walking cost that `spinal tune` minimises.
+//!
+//! Five stages, each a number in `[0, 1]` (0 is best), weighted by powers of ten so that a
+//! tenth of a stage's range outweighs every stage below it:
+//!
+//! | stage | term | weight |
+//! |---|---|---|
+//! | time survived | `1 − walked / duration` | 10 000 |
+//! | distance | `1 − clamp(distance / (1.2 m/s · duration), 0, 1)` | 1 000 |
+//! | speed | `min(|mean speed − 1.2 m/s| / 1.2 m/s, 1)` | 100 |
+//! | gait shape | mean of `(1 − r)/2` over hip, knee, ankle against the human reference, of `min(|stance − 0.6| / 0.6, 1)` and of `min(|knee peak phase − 0.72| / 0.5, 1)`; 1 when there is no stride | 10 |
+//! | effort | mean muscle activation over the run | 1 |
+//!
+//! A rollout stops at a fall (early termination), so a short life is also a cheap one.
+
+use crate::sim::{GaitMetrics, Outcome};
+
+/// Target walking speed, m/s.
+pub const TARGET_SPEED: f64 = 1.2;
+/// Target stance fraction.
+pub const TARGET_STANCE: f64 = 0.6;
+/// Target phase of the knee's peak flexion (human reference: 72 %).
+pub const TARGET_KNEE_PHASE: f64 = 0.72;
+
+/// The stages of one rollout's cost, each in `[0, 1]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stages {
+    /// Time not survived.
+    pub survival: f64,
+    /// Distance short of the target.
+    pub distance: f64,
+    /// Speed error.
+    pub speed: f64,
+    /// Gait-shape error.
+    pub shape: f64,
+    /// Effort.
+    pub effort: f64,
+}
+
+/// Stage weights (see the module table).
+pub const WEIGHTS: [f64; 5] = [1e4, 1e3, 1e2, 10.0, 1.0];
+
+impl Stages {
+    /// Scores a rollout of `duration` seconds.
+    #[must_use]
+    pub fn of(out: &Outcome, gait: &GaitMetrics, duration: f64) -> Stages {
+        let walked = out.walked_s.clamp(0.0, duration);
+        let d = out.x_end - out.x_start;
+        let speed = if walked > 0.0 { d / walked } else { 0.0 };
+        let mut shape_terms = Vec::with_capacity(5);
+        match gait.correlation {
+            Some(c) => shape_terms.extend(c.iter().map(|r| (1.0 - r.clamp(-1.0, 1.0)) / 2.0)),
+            None => shape_terms.extend([1.0; 3]),
+        }
+        shape_terms.push(gait.stance_fraction.map_or(1.0, |s| {
+            ((s - TARGET_STANCE).abs() / TARGET_STANCE).min(1.0)
+        }));
+        shape_terms.push(
+            gait.knee_peak_flexion_phase
+                .map_or(1.0, |p| ((p - TARGET_KNEE_PHASE).abs() / 0.5).min(1.0)),
+        );
+        let shape = shape_terms.iter().sum::<f64>() / shape_terms.len() as f64;
+        let acts = &out.trace.activations;
+        let effort = if acts.is_empty() {
+            0.0
+        } else {
+            acts.iter()
+                .map(|a| a.iter().sum::<f64>() / a.len().max(1) as f64)
+                .sum::<f64>()
+                / acts.len() as f64
+        };
+        Stages {
+            survival: 1.0 - walked / duration,
+            distance: 1.0 - (d / (TARGET_SPEED * duration)).clamp(0.0, 1.0),
+            speed: ((speed - TARGET_SPEED).abs() / TARGET_SPEED).min(1.0),
+            shape,
+            effort: effort.clamp(0.0, 1.0),
+        }
+    }
+
+    /// The weighted sum.
+    #[must_use]
+    pub fn cost(&self) -> f64 {
+        let t = [
+            self.survival,
+            self.distance,
+            self.speed,
+            self.shape,
+            self.effort,
+        ];
+        t.iter().zip(WEIGHTS).map(|(v, w)| v * w).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn s(survival: f64, distance: f64, speed: f64, shape: f64, effort: f64) -> Stages {
+        Stages {
+            survival,
+            distance,
+            speed,
+            shape,
+            effort,
+        }
+    }
+
+    #[test]
+    fn a_tenth_of_a_stage_outweighs_all_lower_stages() {
+        // Better survival by 0.1 beats perfect everything else.
+        assert!(s(0.4, 1.0, 1.0, 1.0, 1.0).cost() < s(0.5, 0.0, 0.0, 0.0, 0.0).cost());
+        assert!(s(0.0, 0.4, 1.0, 1.0, 1.0).cost() < s(0.0, 0.5, 0.0, 0.0, 0.0).cost());
+        assert!(s(0.0, 0.0, 0.4, 1.0, 1.0).cost() < s(0.0, 0.0, 0.5, 0.0, 0.0).cost());
+        assert!(s(0.0, 0.0, 0.0, 0.4, 1.0).cost() < s(0.0, 0.0, 0.0, 0.5, 0.0).cost());
+        assert_eq!(s(0.0, 0.0, 0.0, 0.0, 0.0).cost(), 0.0);
+    }
+}

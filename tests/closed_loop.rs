@@ -1,0 +1,279 @@
+//! The closed loop on `networks/biped.snn`: lesions, determinism, entrainment, and the
+//! `spinal run` contract (files, exit codes, interface errors).
+
+use spinal::sim::{ClosedLoop, Lesion, Outcome, RunOptions, Summary, Wiring};
+use spinal_body::{BodyConfig, SensorId, Side, Terrain};
+use spinal_kernel::NeuronId;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn biped_network() -> spinal_net::CompiledKernel {
+    let front = spinal::Front::load(&root().join("networks/biped.snn"));
+    let checked = front
+        .checked
+        .as_ref()
+        .unwrap_or_else(|| panic!("biped.snn must check: {:?}", front.diagnostics));
+    spinal_net::compile(checked)
+}
+
+fn probe(ck: &spinal_net::CompiledKernel, name: &str) -> (String, NeuronId) {
+    let i = ck
+        .neuron_names
+        .iter()
+        .position(|n| n == name)
+        .unwrap_or_else(|| panic!("no neuron {name}"));
+    (name.to_string(), NeuronId(i as u32))
+}
+
+fn run(
+    ck: &spinal_net::CompiledKernel,
+    lesion: Lesion,
+    duration: f64,
+    probes: Vec<(String, NeuronId)>,
+) -> Outcome {
+    let wiring = Wiring::from_compiled(ck).unwrap();
+    let mut lp =
+        ClosedLoop::new(&ck.spec, wiring, &BodyConfig::default(), &Terrain::flat()).unwrap();
+    lp.set_lesion(lesion);
+    let opts = RunOptions {
+        duration,
+        probes,
+        ..RunOptions::default()
+    };
+    lp.run(&opts, &mut |_| {}).unwrap()
+}
+
+#[test]
+fn silenced_motoneurons_let_the_biped_fall() {
+    let ck = biped_network();
+    let out = run(
+        &ck,
+        Lesion {
+            silence_motors: true,
+            ..Lesion::default()
+        },
+        5.0,
+        vec![],
+    );
+    assert!(
+        out.fell,
+        "a biped with every muscle at rest must collapse (walked {} s)",
+        out.walked_s
+    );
+    assert!(out.walked_s < 5.0);
+}
+
+#[test]
+fn runs_are_deterministic() {
+    let ck = biped_network();
+    let probes = vec![probe(&ck, "rg[L]"), probe(&ck, "hip[R].ext")];
+    let a = run(&ck, Lesion::default(), 1.5, probes.clone());
+    let b = run(&ck, Lesion::default(), 1.5, probes);
+    assert_eq!(a.trace, b.trace);
+    assert_eq!(a.walked_s, b.walked_s);
+    let sa = Summary::new(&a, 1.5, "flat".into(), 1, None, Err("test".into())).0;
+    let sb = Summary::new(&b, 1.5, "flat".into(), 1, None, Err("test".into())).0;
+    // Everything but the wall-clock fields is identical.
+    let strip = |mut s: Summary| {
+        s.wall_s = 0.0;
+        s.realtime_factor = 0.0;
+        s
+    };
+    assert_eq!(strip(sa), strip(sb));
+}
+
+/// Alternation of the rhythm generator: both stance neurons fire, in bursts that take turns.
+fn alternates(l: &[f64], r: &[f64]) -> bool {
+    if l.len() < 5 || r.len() < 5 {
+        return false;
+    }
+    let mut all: Vec<(f64, u8)> = l
+        .iter()
+        .map(|&t| (t, 0))
+        .chain(r.iter().map(|&t| (t, 1)))
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let switches = all.windows(2).filter(|w| w[0].1 != w[1].1).count();
+    // Bursts (several spikes per turn), and at least two full cycles.
+    switches >= 4 && all.len() >= 4 * switches
+}
+
+fn rg_alternates(out: &Outcome) -> bool {
+    alternates(&out.trace.probe_spikes[0], &out.trace.probe_spikes[1])
+}
+
+fn contact_sensors() -> Vec<SensorId> {
+    Side::BOTH
+        .iter()
+        .flat_map(|&s| {
+            [
+                SensorId::of("heel_contact", s).unwrap(),
+                SensorId::of("toe_contact", s).unwrap(),
+            ]
+        })
+        .collect()
+}
+
+#[test]
+fn fictive_rhythm_with_sensors_silent() {
+    // The network alone, every afferent at 0 (fictive locomotion): the rhythm generator
+    // must still alternate in bursts.
+    let ck = biped_network();
+    let (il, ir) = (probe(&ck, "rg[L]").1, probe(&ck, "rg[R]").1);
+    let mut k = spinal_kernel::Kernel::new(&ck.spec).unwrap();
+    let (mut l, mut r) = (Vec::new(), Vec::new());
+    for _ in 0..(4.0 / k.dt()).round() as usize {
+        k.step().unwrap();
+        for &s in k.spikes() {
+            if s == il {
+                l.push(k.time());
+            } else if s == ir {
+                r.push(k.time());
+            }
+        }
+    }
+    assert!(
+        alternates(&l, &r),
+        "fictive rhythm: rg[L] {} spikes, rg[R] {} spikes",
+        l.len(),
+        r.len()
+    );
+}
+
+#[test]
+#[ignore = "networks/biped.snn does not walk yet: with its current values the biped falls within seconds (see benches/CLOSED_LOOP.md for the measured distance); this asserts the paper's entrainment result and must pass once it walks"]
+fn entrainment_contact_afferents_make_the_difference() {
+    let ck = biped_network();
+    let probes = vec![probe(&ck, "rg[L]"), probe(&ck, "rg[R]")];
+    let intact = run(&ck, Lesion::default(), 10.0, probes.clone());
+    assert!(!intact.fell, "intact: fell after {} s", intact.walked_s);
+    assert!(rg_alternates(&intact));
+    let cut = run(
+        &ck,
+        Lesion {
+            cut_sensors: contact_sensors(),
+            ..Lesion::default()
+        },
+        10.0,
+        probes,
+    );
+    assert!(cut.fell, "without heel/toe afferents the biped should fall");
+}
+
+fn spinal() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_spinal"))
+}
+
+fn summary_of(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json written");
+    serde_json::from_str(&text).expect("summary.json is JSON")
+}
+
+#[test]
+fn run_writes_summary_and_trace_with_the_contract_fields() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = spinal()
+        .args([
+            "run",
+            "networks/biped.snn",
+            "--duration",
+            "1",
+            "--quiet",
+            "--out",
+        ])
+        .arg(dir.path())
+        .current_dir(root())
+        .output()
+        .unwrap();
+    let code = out.status.code();
+    assert!(
+        code == Some(0) || code == Some(3),
+        "exit {code:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = summary_of(dir.path());
+    for field in [
+        "fell",
+        "walked_s",
+        "distance_m",
+        "mean_speed_mps",
+        "stride_period_s",
+        "cadence_steps_per_min",
+        "stance_fraction",
+        "knee_peak_flexion_phase",
+        "joint_angle_correlation",
+        "joint_angle_rms_deg",
+        "realtime_factor",
+        "terrain",
+        "seed",
+        "network_hash",
+    ] {
+        assert!(s.get(field).is_some(), "summary.json lacks `{field}`: {s}");
+    }
+    assert_eq!(s["fell"].as_bool() == Some(true), code == Some(3));
+    assert_eq!(s["terrain"], "flat");
+    assert!(s["network_hash"]
+        .as_str()
+        .unwrap_or("")
+        .starts_with("sha256:"));
+    let csv = std::fs::read_to_string(dir.path().join("trace.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with("time_s,pelvis_x_m"));
+    let n = header.split(',').count();
+    assert!(lines.clone().count() >= 10);
+    assert!(lines.all(|l| l.split(',').count() == n));
+}
+
+#[test]
+fn run_refuses_a_network_for_another_body() {
+    let dir = tempfile::tempdir().unwrap();
+    let net = dir.path().join("limb.snn");
+    std::fs::write(
+        &net,
+        "network limb\nbody rat_hindlimb { sensor hip_angle : angle  muscle biceps }\n\
+         params p : lif { C = 10 nF  g_leak = 1 uS  E_rest = -60 mV  V_reset = -60 mV  V_th = -50 mV  t_ref = 2 ms }\n\
+         neuron a : p\nneuron mn : p\nsense hip_angle -> a : linear(gain = 1 nA/rad)\na -> mn : exc\nsynapse exc : spiking { E_syn = 0 mV  g_max = 1 uS  tau = 5 ms }\nmotor mn -> biceps\n",
+    )
+    .unwrap();
+    let out = spinal()
+        .arg("run")
+        .arg(&net)
+        .arg("--out")
+        .arg(dir.path().join("o"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("rat_hindlimb") || err.contains("biceps"),
+        "{err}"
+    );
+    assert!(!dir.path().join("o/summary.json").exists());
+}
+
+#[test]
+fn run_rejects_bad_terrain_and_duration() {
+    for args in [["--terrain", "slope:90"], ["--duration=0", "--quiet"]] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = spinal()
+            .args(["run", "networks/biped.snn", "--quiet"])
+            .args(args)
+            .arg("--out")
+            .arg(dir.path())
+            .current_dir(root())
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(!dir.path().join("summary.json").exists());
+    }
+}
