@@ -67,7 +67,13 @@ impl LoadedProgram {
         out
     }
 
-    fn expand<'a>(&'a self, ast: &'a Ast, out: &mut Vec<&'a Item>, done: &mut Vec<FileId>, depth: usize) {
+    fn expand<'a>(
+        &'a self,
+        ast: &'a Ast,
+        out: &mut Vec<&'a Item>,
+        done: &mut Vec<FileId>,
+        depth: usize,
+    ) {
         for item in &ast.items {
             if let ItemKind::Include(inc) = &item.kind {
                 let target = self
@@ -161,7 +167,8 @@ struct Loader<'s> {
 impl Loader<'_> {
     fn visit(&mut self, file: FileId, path: PathBuf, included_at: Option<Span>) {
         let key = canonical(&path);
-        self.chain.push((key, path.display().to_string(), included_at));
+        self.chain
+            .push((key, path.display().to_string(), included_at));
         let text = self.sources.file(file).text.clone();
         match parse(file, &text) {
             Ok(ast) => {

@@ -154,7 +154,9 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
     Some(match rule {
         Rule::EOI => "end of file",
         Rule::top_item => "a declaration or connection",
-        Rule::body_item => "a statement (`neuron`, `instance`, `for`, `sense`, `motor` or a connection)",
+        Rule::body_item => {
+            "a statement (`neuron`, `instance`, `for`, `sense`, `motor` or a connection)"
+        }
         Rule::ident | Rule::reference => "a name",
         Rule::keyword => "a keyword",
         Rule::value => "a value (like `15 nA`, `0.5`, `true`, a name or `tune(…)`)",
@@ -307,8 +309,9 @@ fn literal_tokens(text: &str, pos: usize) -> Vec<String> {
             let punct = !token.is_empty()
                 && token
                     .chars()
-                    .all(|c| !c.is_alphanumeric() && !c.is_whitespace() && c != '"');
-            let useful = punct && !["//", "/*", "*/", "-", "+", "^", "*", "/", "\\"].contains(&token.as_str());
+                    .all(|c| !c.is_alphanumeric() && !c.is_whitespace() && c != '"' && c != '\u{feff}');
+            let useful = punct
+                && !["//", "/*", "*/", "-", "+", "^", "*", "/", "\\"].contains(&token.as_str());
             if useful {
                 out.push(format!("`{token}`"));
             }
@@ -340,7 +343,9 @@ fn hint(text: &str, pos: usize) -> Option<String> {
             || before.ends_with(':')
             || before.ends_with("->")
         {
-            return Some(format!("`{word}` is a keyword and cannot be used as a name"));
+            return Some(format!(
+                "`{word}` is a keyword and cannot be used as a name"
+            ));
         }
     }
     None
@@ -392,8 +397,15 @@ impl<'t> Builder<'t> {
         }
     }
 
+    /// The span of `p` without the whitespace and comments pest's implicit skipping lets
+    /// a rule that ends in an optional part swallow.
+    fn tight(&self, p: &Pair<'_, Rule>) -> Span {
+        let s = p.as_span();
+        Span::new(self.file, s.start(), tight_end(self.text, p))
+    }
+
     fn item(&mut self, p: Pair<'_, Rule>) -> Item {
-        let span = self.span(&p);
+        let span = self.tight(&p);
         let kind = match p.as_rule() {
             Rule::network_decl => {
                 let mut it = p.into_inner().skip(1);
@@ -926,7 +938,11 @@ impl<'t> Builder<'t> {
     }
 
     fn check_sense_arrow(&mut self, p: &Pair<'_, Rule>) {
-        if let Some(bad) = p.clone().into_inner().find(|q| q.as_rule() == Rule::bad_arrow) {
+        if let Some(bad) = p
+            .clone()
+            .into_inner()
+            .find(|q| q.as_rule() == Rule::bad_arrow)
+        {
             let span = self.span(&bad);
             self.diags.push(
                 Diagnostic::new(
@@ -941,7 +957,11 @@ impl<'t> Builder<'t> {
 
     fn arrow(&mut self, p: Pair<'_, Rule>) -> Arrow {
         let span = self.span(&p);
-        let kind = match p.into_inner().next().map(|q| (q.as_rule(), q.as_str().to_string())) {
+        let kind = match p
+            .into_inner()
+            .next()
+            .map(|q| (q.as_rule(), q.as_str().to_string()))
+        {
             Some((Rule::inhibit, _)) => ArrowKind::Inhibit,
             Some((Rule::electrical, _)) => ArrowKind::Electrical,
             Some((Rule::bad_arrow, text)) => {
@@ -1025,7 +1045,9 @@ impl<'t> Builder<'t> {
         let span = Span::new(
             self.file,
             outer.start as usize + 1,
-            (outer.end as usize).saturating_sub(1).max(outer.start as usize + 1),
+            (outer.end as usize)
+                .saturating_sub(1)
+                .max(outer.start as usize + 1),
         );
         let inner = p.into_inner().next()?;
         let kind = match inner.as_rule() {
@@ -1165,6 +1187,42 @@ fn scan_gap(text: &str, from: usize, to: usize) -> Vec<Gap> {
         }
     }
     out
+}
+
+/// End of `p` with trailing trivia removed (recursively through its last child).
+fn tight_end(text: &str, p: &Pair<'_, Rule>) -> usize {
+    let end = p.as_span().end();
+    match p.clone().into_inner().last() {
+        Some(last) => {
+            let le = tight_end(text, &last);
+            if le < end && only_trivia(text.get(le..end).unwrap_or("")) {
+                le
+            } else {
+                end
+            }
+        }
+        None => end,
+    }
+}
+
+/// Whether `s` holds only whitespace and comments.
+fn only_trivia(mut s: &str) -> bool {
+    loop {
+        s = s.trim_start();
+        if s.is_empty() {
+            return true;
+        }
+        if let Some(rest) = s.strip_prefix("//") {
+            s = rest.find('\n').map_or("", |i| &rest[i..]);
+        } else if let Some(rest) = s.strip_prefix("/*") {
+            match rest.find("*/") {
+                Some(i) => s = &rest[i + 2..],
+                None => return false,
+            }
+        } else {
+            return false;
+        }
+    }
 }
 
 /// The declaration inside `top_item` / `body_item` wrappers.

@@ -32,7 +32,10 @@ fn snn_files(dir: &Path, lib: bool) -> Vec<PathBuf> {
 
 fn networks() -> Vec<PathBuf> {
     let files = snn_files(&Path::new(ROOT).join("networks"), true);
-    assert!(files.len() >= 4, "expected the example networks, found {files:?}");
+    assert!(
+        files.len() >= 4,
+        "expected the example networks, found {files:?}"
+    );
     files
 }
 
@@ -94,7 +97,12 @@ fn round_trip(p: &Path) {
         "round trip changed {}:\n{printed}",
         p.display()
     );
-    assert_eq!(print(&again), printed, "printing is not idempotent for {}", p.display());
+    assert_eq!(
+        print(&again),
+        printed,
+        "printing is not idempotent for {}",
+        p.display()
+    );
 }
 
 #[test]
@@ -136,9 +144,17 @@ fn syntax_error_fixtures_render_as_snapshotted() {
                 .is_some_and(|n| n.starts_with("E00"))
         })
         .collect();
-    assert!(files.len() >= 8, "expected the E00xx fixtures, found {}", files.len());
+    assert!(
+        files.len() >= 8,
+        "expected the E00xx fixtures, found {}",
+        files.len()
+    );
     for p in files {
-        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default().to_string();
+        let name = p
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default()
+            .to_string();
         let code = &name[..5];
         // Relative to the crate, so that snapshots do not hold machine paths.
         let rel = PathBuf::from("../../tests/fixtures/err").join(&name);

@@ -35,7 +35,10 @@ fn arrows_have_their_kinds() {
             _ => None,
         })
         .collect();
-    assert_eq!(kinds, [ArrowKind::Excite, ArrowKind::Inhibit, ArrowKind::Electrical]);
+    assert_eq!(
+        kinds,
+        [ArrowKind::Excite, ArrowKind::Inhibit, ArrowKind::Electrical]
+    );
 }
 
 #[test]
@@ -47,13 +50,19 @@ fn loop_variables_are_told_from_literal_elements() {
     let ItemKind::Connection(c) = &f.body.items[0].kind else {
         panic!("a connection")
     };
-    assert!(matches!(&c.from.segments[0].index.as_ref().unwrap().kind, IndexKind::Var(v) if v.name == "s"));
-    assert!(matches!(&c.to.segments[0].index.as_ref().unwrap().kind, IndexKind::Other(v) if v.name == "s"));
+    assert!(
+        matches!(&c.from.segments[0].index.as_ref().unwrap().kind, IndexKind::Var(v) if v.name == "s")
+    );
+    assert!(
+        matches!(&c.to.segments[0].index.as_ref().unwrap().kind, IndexKind::Other(v) if v.name == "s")
+    );
     assert_eq!(c.to.segments[1].name.name, "ext");
     let ItemKind::Connection(c) = &f.body.items[1].kind else {
         panic!("a connection")
     };
-    assert!(matches!(&c.from.segments[0].index.as_ref().unwrap().kind, IndexKind::Literal(v) if v.name == "L"));
+    assert!(
+        matches!(&c.from.segments[0].index.as_ref().unwrap().kind, IndexKind::Literal(v) if v.name == "L")
+    );
 }
 
 #[test]
@@ -121,7 +130,9 @@ fn modules_bodies_and_bindings() {
     assert_eq!(md.params.len(), 3);
     assert_eq!(md.params[2].ty, ParamType::Bool);
     assert!(md.params[1].default.is_none());
-    let ItemKind::Instance(i) = k[2] else { panic!() };
+    let ItemKind::Instance(i) = k[2] else {
+        panic!()
+    };
     assert_eq!(i.module.name, "hco");
     let ItemKind::Sense(s) = k[3] else { panic!() };
     assert_eq!(s.transfer.kind, TransferKind::Window);
@@ -130,7 +141,10 @@ fn modules_bodies_and_bindings() {
     assert!(mb.transfer.is_none());
     // And back.
     let printed = print(&a);
-    assert!(printed.contains("module hco(drive: current = 15 nA, g: conductance, on: bool = true) {"), "{printed}");
+    assert!(
+        printed.contains("module hco(drive: current = 15 nA, g: conductance, on: bool = true) {"),
+        "{printed}"
+    );
 }
 
 #[test]
@@ -144,7 +158,10 @@ fn keywords_need_a_boundary() {
 fn syntax_errors_say_what_was_expected() {
     let (code, text) = err("neuron a lif");
     assert_eq!(code, "E0001");
-    assert!(text.starts_with("t.snn:1:10: error[E0001]: expected "), "{text}");
+    assert!(
+        text.starts_with("t.snn:1:10: error[E0001]: expected "),
+        "{text}"
+    );
     assert!(text.contains("`:`"), "{text}");
     assert!(text.contains("found `lif`"), "{text}");
 
@@ -165,7 +182,10 @@ fn predictable_mistakes_get_their_own_codes() {
     assert_eq!(err("neuron a : lif { I = 3 nX }").0, "E0004");
     assert_eq!(err("module m(d: current = 3) { }").0, "E0003");
     assert_eq!(err("sim { dt = 0.1 }").0, "E0003");
-    assert_eq!(err("synapse s : spiking { stp = depress(0.9, 100) }").0, "E0003");
+    assert_eq!(
+        err("synapse s : spiking { stp = depress(0.9, 100) }").0,
+        "E0003"
+    );
     assert_eq!(err("module m(d: volts) { }").0, "E0010");
     assert_eq!(err("body b { sensor s : pressure }").0, "E0010");
     assert_eq!(err("a -> b[other(L)] : e").0, "E0012");
@@ -176,7 +196,11 @@ fn predictable_mistakes_get_their_own_codes() {
 
 #[test]
 fn all_errors_are_reported_not_just_the_first() {
-    let ds = parse(FileId(0), "a => b : e\nc --> d : e\nneuron x : lif { I = 1 nQ }").expect_err("bad");
+    let ds = parse(
+        FileId(0),
+        "a => b : e\nc --> d : e\nneuron x : lif { I = 1 nQ }",
+    )
+    .expect_err("bad");
     let codes: Vec<&str> = ds.iter().map(|d| d.code.as_str()).collect();
     assert_eq!(codes, ["E0005", "E0005", "E0004"]);
 }
@@ -194,6 +218,9 @@ fn empty_file_is_an_empty_network() {
 fn long_parameter_lists_break_one_per_line() {
     let src = "params p : lif { C = 10 nF  g_leak = 1 uS  E_rest = -60 mV  V_reset = -60 mV  V_th = -50 mV  t_ref = 2 ms  I = 1 nA }";
     let out = print(&ok(src));
-    assert!(out.starts_with("params p : lif {\n  C = 10 nF\n  g_leak = 1 uS\n"), "{out}");
+    assert!(
+        out.starts_with("params p : lif {\n  C = 10 nF\n  g_leak = 1 uS\n"),
+        "{out}"
+    );
     assert_eq!(print(&ok(&out)), out);
 }

@@ -22,7 +22,11 @@ fn assert_spans_in_bounds(text: &str) {
             for d in &ds {
                 for l in &d.labels {
                     assert!(l.span.start <= l.span.end, "{d:?}");
-                    assert!(l.span.end as usize <= text.len(), "{d:?} beyond {}", text.len());
+                    assert!(
+                        l.span.end as usize <= text.len(),
+                        "{d:?} beyond {}",
+                        text.len()
+                    );
                     assert!(text.is_char_boundary(l.span.start as usize));
                     assert!(text.is_char_boundary(l.span.end as usize));
                 }
@@ -96,7 +100,10 @@ fn deep_nesting_is_an_error_not_a_stack_overflow() {
     let ds = parse(FileId(0), &text).expect_err("too deep");
     assert_eq!(ds[0].code.as_str(), "E0007");
     let text = format!("neuron a : lif {{ I = {} }}", "[".repeat(1000));
-    assert_eq!(parse(FileId(0), &text).expect_err("deep")[0].code.as_str(), "E0007");
+    assert_eq!(
+        parse(FileId(0), &text).expect_err("deep")[0].code.as_str(),
+        "E0007"
+    );
 }
 
 #[test]
@@ -129,8 +136,11 @@ fn temp_dir(tag: &str) -> std::path::PathBuf {
 fn include_depth_is_bounded() {
     let d = temp_dir("depth");
     for i in 0..40 {
-        std::fs::write(d.join(format!("f{i}.snn")), format!("include \"f{}.snn\"\n", i + 1))
-            .expect("write");
+        std::fs::write(
+            d.join(format!("f{i}.snn")),
+            format!("include \"f{}.snn\"\n", i + 1),
+        )
+        .expect("write");
     }
     std::fs::write(d.join("f40.snn"), "neuron a : lif\n").expect("write");
     let mut sm = SourceMap::new();
@@ -144,8 +154,11 @@ fn include_depth_is_bounded() {
 fn diamond_includes_load_each_file_once_and_merge_in_order() {
     let d = temp_dir("diamond");
     std::fs::create_dir_all(d.join("lib")).expect("dir");
-    std::fs::write(d.join("root.snn"), "include \"lib/a.snn\"\ninclude \"lib/b.snn\"\nneuron r : lif\n")
-        .expect("write");
+    std::fs::write(
+        d.join("root.snn"),
+        "include \"lib/a.snn\"\ninclude \"lib/b.snn\"\nneuron r : lif\n",
+    )
+    .expect("write");
     std::fs::write(d.join("lib/a.snn"), "include \"c.snn\"\nneuron a : lif\n").expect("write");
     std::fs::write(d.join("lib/b.snn"), "include \"./c.snn\"\nneuron b : lif\n").expect("write");
     std::fs::write(d.join("lib/c.snn"), "neuron c : lif\n").expect("write");
