@@ -2,6 +2,9 @@
 //! 1k, 10k and 100k neurons with 100 synapses each (see `gen/`). The goal: 100k neurons
 //! and 10M synapses within 10 s, and cost linear in size.
 
+// criterion_group! generates an undocumented function.
+#![allow(missing_docs)]
+
 mod gen;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};

@@ -231,12 +231,15 @@ pub(super) fn check(net: &Network, e: &mut Emitter<'_>) {
     }
 }
 
+/// Reports one broken rule: code, parameter, value, span, what is wrong, how to fix it.
+type Report<'r> = dyn FnMut(Code, S, f64, Span, &str, &str) + 'r;
+
 /// The synapse rules, over a value getter (type or synapse) so both share them.
 fn syn_rules(
     kind: SynKind,
     get: &dyn Fn(S) -> f64,
     span_of: &dyn Fn(S) -> Span,
-    bad: &mut dyn FnMut(Code, S, f64, Span, &str, &str),
+    bad: &mut Report<'_>,
 ) {
     let mut rule = |ok: bool, code: Code, p: S, v: f64, what: &str, help: &str| {
         if !ok {
