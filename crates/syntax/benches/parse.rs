@@ -1,5 +1,8 @@
 //! Parser throughput: the biped network, and a generated file of about 1 MB.
 
+// The criterion macros generate undocumented items.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use spinal_syntax::source::FileId;
 use spinal_syntax::{parse, print};

@@ -146,7 +146,7 @@ pub fn load_source(
     };
     l.visit(root, path.to_path_buf(), None);
     let ok = l.diags.is_empty() && !l.files.is_empty();
-    let program = ok.then(|| LoadedProgram {
+    let program = ok.then_some(LoadedProgram {
         root,
         files: l.files,
         includes: l.includes,

@@ -307,9 +307,9 @@ fn literal_tokens(text: &str, pos: usize) -> Vec<String> {
             let token = t.to_string();
             // Keyword spellings are already covered by the rule words; keep punctuation.
             let punct = !token.is_empty()
-                && token
-                    .chars()
-                    .all(|c| !c.is_alphanumeric() && !c.is_whitespace() && c != '"' && c != '\u{feff}');
+                && token.chars().all(|c| {
+                    !c.is_alphanumeric() && !c.is_whitespace() && c != '"' && c != '\u{feff}'
+                });
             let useful = punct
                 && !["//", "/*", "*/", "-", "+", "^", "*", "/", "\\"].contains(&token.as_str());
             if useful {
@@ -845,10 +845,8 @@ impl<'t> Builder<'t> {
                 let mut args = Vec::new();
                 for q in p.into_inner() {
                     match q.as_rule() {
-                        Rule::stp_kind => {
-                            if q.as_str() == "facilitate" {
-                                kind = StpKind::Facilitate;
-                            }
+                        Rule::stp_kind if q.as_str() == "facilitate" => {
+                            kind = StpKind::Facilitate;
                         }
                         Rule::stp_arg => args.push(self.value(q)),
                         _ => {}

@@ -54,6 +54,7 @@ impl Dim {
 
     /// The product of two dimensions (exponents add; saturating, never panics).
     #[must_use]
+    #[allow(clippy::should_implement_trait)]
     pub fn mul(self, other: Dim) -> Dim {
         let mut e = self.0;
         for (a, b) in e.iter_mut().zip(other.0) {
@@ -64,6 +65,7 @@ impl Dim {
 
     /// The quotient of two dimensions.
     #[must_use]
+    #[allow(clippy::should_implement_trait)]
     pub fn div(self, other: Dim) -> Dim {
         self.mul(other.powi(-1))
     }

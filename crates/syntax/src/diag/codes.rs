@@ -35,6 +35,7 @@ impl Code {
 
     /// Looks a code up by its text.
     #[must_use]
+    #[allow(clippy::should_implement_trait)]
     pub fn from_str(s: &str) -> Option<Code> {
         ALL.iter().copied().find(|c| c.0 == s)
     }
