@@ -155,9 +155,9 @@ fn read_fr_module(m: Node<'_, '_>, asm: &mut Assembly<'_>) {
 fn read_connexion(cx: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportError> {
     let type_number = xml::num(cx, "Type")?;
     let declared = match type_number {
-        t if t == 0.0 => 0,
-        t if t == 1.0 => 1,
-        t if t == 2.0 => 2,
+        0.0 => 0,
+        1.0 => 1,
+        2.0 => 2,
         t => {
             return Err(ImportError::at(
                 ErrorKind::BadValue,

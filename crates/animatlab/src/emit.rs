@@ -536,7 +536,7 @@ fn parse_safe(params: Vec<Param>, full: &[Param]) -> Vec<Param> {
     let needed = nums.len() - 1;
     // Plain-named parameters already in the list are moved between the numbers first.
     while fillers.len() < needed {
-        let Some(i) = others.iter().rposition(|p| plain(p)) else {
+        let Some(i) = others.iter().rposition(plain) else {
             break;
         };
         fillers.push(others.remove(i));

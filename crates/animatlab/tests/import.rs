@@ -744,7 +744,7 @@ fn simple_cpg_checks(imp: &Imported) {
     );
     assert!(m.modules.iter().all(|md| close(md.ca_equil, 0.05)));
     // Both current stimuli are time-windowed: reported, not imported.
-    assert_eq!(lost(&imp, ItemKind::Stimulus), 2);
+    assert_eq!(lost(imp, ItemKind::Stimulus), 2);
 }
 
 #[test]
