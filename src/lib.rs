@@ -10,4 +10,11 @@
 //! | import  | AnimatLab `.aproj`/`.asim` → `Ast`   | `spinal-animatlab` |
 
 pub mod cli;
+mod front;
+mod snapshot;
+
+pub use front::{CheckedNetwork, Front};
+pub use snapshot::snapshot;
 pub mod report;
+pub mod sim;
+pub mod tune;

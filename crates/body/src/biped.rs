@@ -65,6 +65,9 @@ pub struct Biped {
     pelvis: RigidBodyHandle,
     legs: [Leg; 2],
     robot_bodies: Vec<RigidBodyHandle>,
+    /// Sum of the masses handed to the rigid bodies, kg (rapier fills its own mass
+    /// fields only on the first step, so they cannot be read before it).
+    mass_kg: f64,
     robot_colliders: Vec<ColliderHandle>,
     muscles: Vec<Muscle>,
     sensors: [f64; NUM_SENSORS],
@@ -461,6 +464,7 @@ impl Biped {
             pelvis,
             legs,
             robot_bodies,
+            mass_kg: cfg.total_mass(),
             robot_colliders,
             muscles,
             sensors: [0.0; NUM_SENSORS],
@@ -678,12 +682,10 @@ impl Biped {
         out
     }
 
-    /// Total mass of the body as simulated (the sum over its rigid bodies), kg.
+    /// Total mass of the body as simulated (the sum of the masses given to its rigid
+    /// bodies, which are built from the body file's segment masses), kg.
     pub fn total_mass(&self) -> f64 {
-        self.robot_bodies
-            .iter()
-            .map(|&b| self.bodies[b].mass() as f64)
-            .sum()
+        self.mass_kg
     }
 
     /// Every muscle's tension, N, in [`MuscleId`] order.

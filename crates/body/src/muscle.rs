@@ -139,8 +139,10 @@ mod tests {
             m.update(c.rest_length - 0.05, -1.0, 0.0, 1e-3);
         }
         assert_eq!(m.tension(), 0.0);
+        // Stretched so far that the passive element alone asks for twice the limit.
+        let stretch = 2.0 * c.max_tension * (1.0 + c.kpe / c.kse) / c.kpe;
         for _ in 0..1000 {
-            m.update(c.rest_length + 0.2, 0.0, 1.0, 1e-3);
+            m.update(c.rest_length + stretch, 0.0, 1.0, 1e-3);
         }
         assert_eq!(m.tension(), c.max_tension);
     }

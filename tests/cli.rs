@@ -1,0 +1,253 @@
+//! The command-line contract: every command's exit codes, deterministic output, atomic
+//! writes. Runs the built `spinal` binary.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn spinal(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_spinal"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("the spinal binary runs")
+}
+
+fn code(out: &Output) -> i32 {
+    out.status.code().expect("exited, not killed")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn tmp() -> tempfile::TempDir {
+    tempfile::tempdir().expect("a temporary directory")
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write fixture");
+    p.display().to_string()
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(code(&spinal(&[])), 2);
+    assert_eq!(code(&spinal(&["frobnicate"])), 2);
+    assert_eq!(code(&spinal(&["check"])), 2);
+}
+
+#[test]
+fn help_and_version_exit_0() {
+    let out = spinal(&["--help"]);
+    assert_eq!(code(&out), 0);
+    let text = String::from_utf8_lossy(&out.stdout);
+    for cmd in ["check", "fmt", "compile", "diff", "graph", "import"] {
+        assert!(text.contains(cmd), "--help lists `{cmd}`:\n{text}");
+    }
+    assert_eq!(code(&spinal(&["--version"])), 0);
+}
+
+#[test]
+fn check_clean_errors_and_io() {
+    assert_eq!(code(&spinal(&["check", "networks/half_center.snn"])), 0);
+    let out = spinal(&["check", "tests/fixtures/err/E0101_unknown_name.snn"]);
+    assert_eq!(code(&out), 1);
+    let err = stderr(&out);
+    assert!(
+        err.starts_with("tests/fixtures/err/E0101_unknown_name.snn:"),
+        "diagnostic header names the file:\n{err}"
+    );
+    assert!(err.contains("error[E0101]"), "{err}");
+    let out = spinal(&["check", "no/such/file.snn"]);
+    assert_eq!(code(&out), 2, "{}", stderr(&out));
+}
+
+#[test]
+fn check_reports_every_error_in_one_run() {
+    let dir = tmp();
+    let f = write(
+        dir.path(),
+        "two.snn",
+        "body biped\nneuron a : lif { C = -1 nF }\nnoise_a -> b : exc\n",
+    );
+    let out = spinal(&["check", &f]);
+    assert_eq!(code(&out), 1);
+    let err = stderr(&out);
+    assert!(
+        err.matches("error[").count() >= 2,
+        "more than one error reported:\n{err}"
+    );
+}
+
+#[test]
+fn fmt_check_and_rewrite() {
+    let dir = tmp();
+    let canonical = std::fs::read_to_string(root().join("networks/half_center.snn")).expect("read");
+    let messy = canonical.replace('\n', "\n\n");
+    let f = write(dir.path(), "messy.snn", &messy);
+    let out = spinal(&["fmt", "--check", &f]);
+    assert_eq!(code(&out), 1, "a non-canonical file fails --check");
+    assert_eq!(
+        std::fs::read_to_string(&f).expect("read"),
+        messy,
+        "--check writes nothing"
+    );
+    assert_eq!(code(&spinal(&["fmt", &f])), 0);
+    let once = std::fs::read_to_string(&f).expect("read");
+    assert_eq!(
+        code(&spinal(&["fmt", "--check", &f])),
+        0,
+        "formatted file is canonical"
+    );
+    assert_eq!(code(&spinal(&["fmt", &f])), 0);
+    assert_eq!(
+        std::fs::read_to_string(&f).expect("read"),
+        once,
+        "fmt is idempotent"
+    );
+    let bad = write(dir.path(), "bad.snn", "neuron a : lif {\n");
+    assert_eq!(code(&spinal(&["fmt", &bad])), 1);
+    assert_eq!(
+        std::fs::read_to_string(&bad).expect("read"),
+        "neuron a : lif {\n",
+        "a file that does not parse is left alone"
+    );
+}
+
+#[test]
+fn compile_is_deterministic_and_atomic() {
+    let a = spinal(&["compile", "networks/biped.snn", "--format", "json"]);
+    let b = spinal(&["compile", "networks/biped.snn", "--format", "json"]);
+    assert_eq!(code(&a), 0, "{}", stderr(&a));
+    assert_eq!(a.stdout, b.stdout, "identical bytes on every run");
+    let text = spinal(&["compile", "networks/biped.snn"]);
+    assert_eq!(code(&text), 0);
+    assert!(!text.stdout.is_empty());
+
+    let dir = tmp();
+    let out = dir.path().join("net.json");
+    let out_s = out.display().to_string();
+    assert_eq!(
+        code(&spinal(&[
+            "compile",
+            "networks/half_center.snn",
+            "--format",
+            "json",
+            "-o",
+            &out_s
+        ])),
+        0
+    );
+    let before = std::fs::read(&out).expect("written");
+    let r = spinal(&[
+        "compile",
+        "tests/fixtures/err/E0101_unknown_name.snn",
+        "--format",
+        "json",
+        "-o",
+        &out_s,
+    ]);
+    assert_eq!(code(&r), 1);
+    assert_eq!(
+        std::fs::read(&out).expect("still there"),
+        before,
+        "a failed compile leaves the old output intact"
+    );
+}
+
+#[test]
+fn diff_exit_codes() {
+    let dir = tmp();
+    assert_eq!(
+        code(&spinal(&[
+            "diff",
+            "networks/half_center.snn",
+            "networks/half_center.snn"
+        ])),
+        0
+    );
+    let json = dir.path().join("hc.json").display().to_string();
+    assert_eq!(
+        code(&spinal(&[
+            "compile",
+            "networks/half_center.snn",
+            "--format",
+            "json",
+            "-o",
+            &json
+        ])),
+        0
+    );
+    assert_eq!(
+        code(&spinal(&["diff", "networks/half_center.snn", &json])),
+        0,
+        "source and compiled JSON compare equal"
+    );
+    let same = std::fs::read_to_string(root().join("networks/half_center.snn")).expect("read");
+    let changed = same.replacen("1 uS", "1.5 uS", 1);
+    assert_ne!(
+        same, changed,
+        "the fixture has a 1 uS conductance to change"
+    );
+    let f = write(dir.path(), "changed.snn", &changed);
+    let out = spinal(&["diff", "networks/half_center.snn", &f]);
+    assert_eq!(code(&out), 1);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("→") || text.contains("->"),
+        "old → new shown:\n{text}"
+    );
+    assert_eq!(
+        code(&spinal(&[
+            "diff",
+            "networks/half_center.snn",
+            "no/such.snn"
+        ])),
+        2
+    );
+}
+
+#[test]
+fn graph_dot() {
+    let out = spinal(&["graph", "networks/half_center.snn"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("digraph"));
+    assert_eq!(
+        code(&spinal(&[
+            "graph",
+            "tests/fixtures/err/E0101_unknown_name.snn"
+        ])),
+        1
+    );
+}
+
+#[test]
+fn import_exit_codes() {
+    let dir = tmp();
+    let out_s = dir.path().join("m.snn").display().to_string();
+    let out = spinal(&[
+        "import",
+        "tests/fixtures/animatlab/minimal.asim",
+        "-o",
+        &out_s,
+    ]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert_eq!(
+        code(&spinal(&["check", &out_s])),
+        0,
+        "the imported file checks"
+    );
+    let out = spinal(&["import", "tests/fixtures/animatlab/malformed.asim"]);
+    assert_eq!(code(&out), 1);
+    assert!(
+        stderr(&out).contains(':'),
+        "the error names a place:\n{}",
+        stderr(&out)
+    );
+    assert_eq!(code(&spinal(&["import", "no/such.asim"])), 1);
+}
