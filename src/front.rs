@@ -45,7 +45,11 @@ impl Front {
         sink.extend(diagnostics);
         let mut diagnostics = sink.into_sorted();
         diagnostics.dedup();
-        Front { sources, diagnostics, checked }
+        Front {
+            sources,
+            diagnostics,
+            checked,
+        }
     }
 
     /// The exit code of `spinal check`: 2 when a file could not be read, 1 on errors, else 0.
@@ -53,7 +57,11 @@ impl Front {
     pub fn exit_code(&self) -> u8 {
         if self.diagnostics.iter().any(|d| d.code == Code::IO) {
             2
-        } else if self.diagnostics.iter().any(|d| d.severity == Severity::Error) {
+        } else if self
+            .diagnostics
+            .iter()
+            .any(|d| d.severity == Severity::Error)
+        {
             1
         } else {
             0

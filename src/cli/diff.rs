@@ -17,7 +17,9 @@ pub(crate) struct Args {
 
 /// Reads either kind of file into its canonical compiled form.
 fn compiled(path: &Path) -> Option<Compiled> {
-    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let is_json = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
     if is_json {
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,

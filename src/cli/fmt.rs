@@ -41,7 +41,11 @@ pub(crate) fn run(args: &Args) -> u8 {
             continue;
         }
         if args.check {
-            eprintln!("{}: not canonically formatted (run `spinal fmt {}`)", path.display(), path.display());
+            eprintln!(
+                "{}: not canonically formatted (run `spinal fmt {}`)",
+                path.display(),
+                path.display()
+            );
             code = code.max(1);
         } else if let Err(e) = write_atomic(path, formatted.as_bytes()) {
             eprintln!("{e}");

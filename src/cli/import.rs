@@ -19,11 +19,18 @@ pub(crate) struct Args {
 
 pub(crate) fn run(args: &Args) -> u8 {
     let name = args.file.display().to_string();
-    let opts = spinal_animatlab::ImportOptions { strict: args.strict, ..Default::default() };
+    let opts = spinal_animatlab::ImportOptions {
+        strict: args.strict,
+        ..Default::default()
+    };
     // The size bound is checked before reading the whole file into memory.
     if let Ok(meta) = std::fs::metadata(&args.file) {
         if meta.len() > opts.max_bytes as u64 {
-            eprintln!("{name}: error: the file is {} bytes; at most {} are accepted", meta.len(), opts.max_bytes);
+            eprintln!(
+                "{name}: error: the file is {} bytes; at most {} are accepted",
+                meta.len(),
+                opts.max_bytes
+            );
             return 1;
         }
     }

@@ -65,7 +65,10 @@ pub fn main() -> ExitCode {
 }
 
 /// Prints diagnostics to stderr in the one plain format.
-pub(crate) fn report_diagnostics(ds: &[spinal_syntax::diag::Diagnostic], sources: &spinal_syntax::source::SourceMap) {
+pub(crate) fn report_diagnostics(
+    ds: &[spinal_syntax::diag::Diagnostic],
+    sources: &spinal_syntax::source::SourceMap,
+) {
     if !ds.is_empty() {
         eprint!("{}", spinal_syntax::diag::render_all(ds, sources));
     }

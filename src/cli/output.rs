@@ -13,11 +13,16 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create directory: {e}", dir.display()))?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| format!("{}: cannot create directory: {e}", dir.display()))?;
     let mut tmp = tempfile::NamedTempFile::new_in(dir)
         .map_err(|e| format!("{}: cannot create a temporary file: {e}", dir.display()))?;
-    tmp.write_all(bytes).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
-    tmp.as_file().sync_all().map_err(|e| format!("{}: cannot sync: {e}", path.display()))?;
-    tmp.persist(path).map_err(|e| format!("{}: cannot write: {}", path.display(), e.error))?;
+    tmp.write_all(bytes)
+        .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    tmp.as_file()
+        .sync_all()
+        .map_err(|e| format!("{}: cannot sync: {e}", path.display()))?;
+    tmp.persist(path)
+        .map_err(|e| format!("{}: cannot write: {}", path.display(), e.error))?;
     Ok(())
 }
