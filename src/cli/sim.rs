@@ -23,7 +23,7 @@ use crate::Front;
 use serde_json::{json, Map, Value};
 use spinal_kernel::{InputId, Kernel, NeuronId};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `spinal sim`.
 #[derive(Debug, clap::Args)]
