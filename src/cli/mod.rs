@@ -31,6 +31,14 @@ enum Command {
     Check(check::Args),
     /// Format network files canonically.
     Fmt(fmt::Args),
+    /// Print the canonical compiled network.
+    Compile(compile::Args),
+    /// Show the semantic difference of two networks.
+    Diff(diff::Args),
+    /// Draw the network as a graph.
+    Graph(graph::Args),
+    /// Import an AnimatLab neural model as `.snn` source.
+    Import(import::Args),
     /// Run a network closed-loop with the biped.
     Run(run::Args),
     /// Simulate the network alone (no body): spikes, potentials, raster and plots.
