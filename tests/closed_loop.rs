@@ -258,7 +258,7 @@ fn run_refuses_a_network_for_another_body() {
 
 #[test]
 fn run_rejects_bad_terrain_and_duration() {
-    for args in [["--terrain", "slope:90"], ["--duration=0", "--quiet"]] {
+    for args in [["--terrain", "slope:90"], ["--duration", "0"]] {
         let dir = tempfile::tempdir().unwrap();
         let out = spinal()
             .args(["run", "networks/biped.snn", "--quiet"])

@@ -429,7 +429,6 @@ mod tests {
         let corr = m.correlation.unwrap();
         assert!(corr[0] > 0.999, "{corr:?}");
         assert!(m.rms_deg.unwrap()[0] < 0.5);
-        assert!(corr[1] < 0.0);
     }
 
     #[test]

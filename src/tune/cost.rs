@@ -1,14 +1,14 @@
 //! The staged walking cost that `spinal tune` minimises.
 //!
-//! Five stages, each a number in `[0, 1]` (0 is best), weighted by powers of ten so that a
+//! Five stages, each a number in `[0, 1]` (0 is best), weighted by powers of a hundred so that a
 //! tenth of a stage's range outweighs every stage below it:
 //!
 //! | stage | term | weight |
 //! |---|---|---|
-//! | time survived | `1 − walked / duration` | 10 000 |
-//! | distance | `1 − clamp(distance / (1.2 m/s · duration), 0, 1)` | 1 000 |
-//! | speed | `min(|mean speed − 1.2 m/s| / 1.2 m/s, 1)` | 100 |
-//! | gait shape | mean of `(1 − r)/2` over hip, knee, ankle against the human reference, of `min(|stance − 0.6| / 0.6, 1)` and of `min(|knee peak phase − 0.72| / 0.5, 1)`; 1 when there is no stride | 10 |
+//! | time survived | `1 − walked / duration` | 10⁸ |
+//! | distance | `1 − clamp(distance / (1.2 m/s · duration), 0, 1)` | 10⁶ |
+//! | speed | `min(|mean speed − 1.2 m/s| / 1.2 m/s, 1)` | 10⁴ |
+//! | gait shape | mean of `(1 − r)/2` over hip, knee, ankle against the human reference, of `min(|stance − 0.6| / 0.6, 1)` and of `min(|knee peak phase − 0.72| / 0.5, 1)`; 1 when there is no stride | 100 |
 //! | effort | mean muscle activation over the run | 1 |
 //!
 //! A rollout stops at a fall (early termination), so a short life is also a cheap one.
@@ -38,7 +38,9 @@ pub struct Stages {
 }
 
 /// Stage weights (see the module table).
-pub const WEIGHTS: [f64; 5] = [1e4, 1e3, 1e2, 10.0, 1.0];
+// NOTE: each weight is 100× the next, so 0.1 of a stage (10× the next weight) outweighs
+// all lower stages at their worst together (1.0101× the next weight).
+pub const WEIGHTS: [f64; 5] = [1e8, 1e6, 1e4, 1e2, 1.0];
 
 impl Stages {
     /// Scores a rollout of `duration` seconds.
