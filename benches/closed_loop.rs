@@ -3,6 +3,9 @@
 //! real-time factor is 1 s divided by the time per iteration; the goal is ≥ 150×.
 //! Results: benches/CLOSED_LOOP.md.
 
+// criterion_group! defines an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use spinal::sim::{ClosedLoop, Wiring};
 use spinal_body::{BodyConfig, Terrain};

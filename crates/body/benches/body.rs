@@ -2,6 +2,9 @@
 //! of the biped standing under a bench-local joint-angle feedback on muscle activations, so
 //! the time per iteration is the inverse of the real-time factor on one core.
 
+// criterion_group! defines an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use spinal_body::{Biped, BodyConfig, LegAngles, MuscleId, SensorId, Side, Terrain};
 use std::hint::black_box;

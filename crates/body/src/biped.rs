@@ -111,15 +111,17 @@ impl Biped {
     /// Builds the biped on `terrain` in the configuration's launch state.
     pub fn new(cfg: &BodyConfig, terrain: &Terrain) -> Result<Biped, BodyError> {
         cfg.validate()?;
-        let mut params = IntegrationParameters::default();
-        params.dt = cfg.sim.dt as Real;
-        params.num_solver_iterations = cfg.sim.solver_substeps as usize;
-        params.contact_recycling = false;
-        params.max_ccd_substeps = 0;
-        params.static_contact_softness = SpringCoefficients::new(
-            cfg.ground.contact_frequency as Real,
-            cfg.ground.contact_damping_ratio as Real,
-        );
+        let params = IntegrationParameters {
+            dt: cfg.sim.dt as Real,
+            num_solver_iterations: cfg.sim.solver_substeps as usize,
+            contact_recycling: false,
+            max_ccd_substeps: 0,
+            static_contact_softness: SpringCoefficients::new(
+                cfg.ground.contact_frequency as Real,
+                cfg.ground.contact_damping_ratio as Real,
+            ),
+            ..IntegrationParameters::default()
+        };
 
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
@@ -372,7 +374,7 @@ impl Biped {
                 }
             }
             // Launch pose: joint coordinates, then forward kinematics.
-            let mut disp = vec![0.0 as Real; mb.ndofs()];
+            let mut disp: Vec<Real> = vec![0.0; mb.ndofs()];
             for &(li, ang) in &launch_links {
                 if let Some(l) = mb.link(li) {
                     disp[l.assembly_id()] = ang as Real;
