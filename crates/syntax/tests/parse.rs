@@ -224,3 +224,17 @@ fn long_parameter_lists_break_one_per_line() {
     );
     assert_eq!(print(&ok(&out)), out);
 }
+
+/// A bare number followed by a parameter whose name starts with a unit's letters
+/// (`0  h_init`, `10  g_leak`) was read as a quantity in that unit.
+#[test]
+fn a_unit_does_not_run_into_the_next_name() {
+    let a = ok("neuron a : lif { m_init = 0  h_init = 1  C = 10 nF }");
+    let ItemKind::Neuron(n) = items(&a)[0] else {
+        panic!()
+    };
+    let names: Vec<&str> = n.params.iter().map(|p| p.name.name.as_str()).collect();
+    assert_eq!(names, ["m_init", "h_init", "C"]);
+    assert!(matches!(&n.params[0].value.kind, ValueKind::Number(x) if x.value == 0.0));
+    assert!(matches!(&n.params[1].value.kind, ValueKind::Number(x) if x.value == 1.0));
+}
