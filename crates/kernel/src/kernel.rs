@@ -9,7 +9,7 @@ use crate::spec::{
     ElectricalSynSpec, GradedSynSpec, InputId, NetworkSpec, NeuronId, OutputId, StpMode,
     SynClassId, SynKind, Transfer,
 };
-use crate::state::{AhpTable, Params};
+use crate::state::{AhpTable, Params, F_ACC, F_NOISE_UNIFORM, F_NOISE_WHITE};
 use crate::validate::validate;
 
 /// Per-class constants for the membrane update and the pool decay.
@@ -38,7 +38,8 @@ pub struct MemoryUse {
     pub synapses: usize,
     /// The CSR tables (targets, weights, delays, plasticity state, row offsets).
     pub synapse_table_bytes: usize,
-    /// The delay rings (largest delay × classes × neurons × 8).
+    /// The delay rings: event lists, the dense overflow ring where there is one, and the
+    /// arrival vector (see `ring.rs`).
     pub ring_bytes: usize,
     /// Per-neuron parameters and state, including the pooled conductances.
     pub neuron_bytes: usize,
@@ -64,6 +65,16 @@ pub struct Kernel {
     pub(crate) plain: PlainCsr,
     pub(crate) stp: StpCsr,
     pub(crate) rings: Rings,
+    /// No neuron has noise or accommodation: the step takes the branch-free membrane pass.
+    pub(crate) plain_mode: bool,
+    /// No conductance reaches any neuron but its leak (current classes only, no graded,
+    /// electrical, AHP or Ca): the membrane decay factor and 1/G are per-neuron constants.
+    pub(crate) leak_only: bool,
+    /// Step scratch: total conductance G and current numerator J of each neuron (S, A).
+    pub(crate) g_tot: Vec<f64>,
+    pub(crate) j_tot: Vec<f64>,
+    /// Step scratch: 1 where a neuron crosses threshold this step (plain mode).
+    pub(crate) fire: Vec<u8>,
     // Inputs.
     pub(crate) in_neuron: Vec<u32>,
     pub(crate) in_transfer: Vec<Transfer>,
@@ -146,14 +157,17 @@ impl Kernel {
             }
         }
         let has_stp: Vec<bool> = spec.classes.iter().map(|c| c.stp.is_some()).collect();
-        let (plain, stp) = csr::build(spec, &has_stp);
+        let (plain_csr, stp) = csr::build(spec, &has_stp);
         let max_delay = spec
             .spiking
             .iter()
             .map(|s| s.delay_steps as usize)
             .max()
             .unwrap_or(0);
-        let rings = Rings::new(max_delay, nk * n);
+        let delayed = spec.spiking.iter().filter(|s| s.delay_steps > 0).count();
+        // List capacity for every neuron firing at 50 Hz on average (see ring.rs).
+        let events_hint = (delayed as f64 * 50.0 * dt).ceil() as usize;
+        let rings = Rings::new(max_delay, nk * n, delayed, events_hint);
 
         let ahp = AhpTable::new(spec);
         let ca = CaTable::new(spec);
@@ -184,6 +198,11 @@ impl Kernel {
         }
 
         let p = Params::new(spec);
+        let plain = p
+            .flags
+            .iter()
+            .all(|&f| f & (F_NOISE_UNIFORM | F_NOISE_WHITE | F_ACC) == 0);
+        let leak_only = extra.is_empty() && cls.cg.iter().all(|&g| g == 0.0);
         let mut kernel = Kernel {
             dt,
             seed: spec.seed,
@@ -201,7 +220,12 @@ impl Kernel {
             extra,
             ex_g: vec![0.0; n],
             ex_j: vec![0.0; n],
-            plain,
+            plain_mode: plain,
+            leak_only,
+            g_tot: vec![0.0; n],
+            j_tot: vec![0.0; n],
+            fire: vec![0; n],
+            plain: plain_csr,
             stp,
             rings,
             in_neuron: spec.inputs.iter().map(|i| i.neuron.0).collect(),
@@ -344,6 +368,7 @@ impl Kernel {
             &p.dt_over_c,
             &p.g_leak,
             &p.j_const,
+            &p.inv_g_leak,
             &p.d_leak,
             &p.e_rest,
             &p.v_reset,
@@ -362,6 +387,8 @@ impl Kernel {
             &self.ex_g,
             &self.ex_j,
             &self.pool,
+            &self.g_tot,
+            &self.j_tot,
         ];
         params
             .iter()
@@ -370,6 +397,7 @@ impl Kernel {
             .sum::<usize>()
             + b(p.ref_steps.as_slice())
             + b(p.flags.as_slice())
+            + b(self.fire.as_slice())
             + b(self.ref_cnt.as_slice())
             + b(self.last_spike.as_slice())
             + b(self.in_off.as_slice())
@@ -382,7 +410,7 @@ impl Kernel {
         MemoryUse {
             synapses: self.plain.target.len() + self.stp.target.len(),
             synapse_table_bytes: self.plain.heap_bytes() + self.stp.heap_bytes(),
-            ring_bytes: self.rings.buf.len() * 8,
+            ring_bytes: self.rings.heap_bytes(),
             neuron_bytes: self.neuron_bytes(),
         }
     }
