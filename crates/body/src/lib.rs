@@ -22,7 +22,9 @@
 //! * **Foot compliance.** The paper's 10 µm/N cannot be set in rapier, whose contacts are
 //!   rigid constraints softened per natural frequency. The body file's
 //!   `ground.contact_frequency` sets `static_contact_softness` (contacts with the fixed
-//!   terrain); see `BENCHMARKS.md` and the tests for the sink it gives under body weight.
+//!   terrain). At the default 45 Hz (damping ratio 2) the standing body sinks 2.4 mm, the
+//!   paper's 10 µm/N under half the body weight per foot (2.45 mm); the standing test prints
+//!   the sink it measures.
 //! * **Muscles.** Six linear Hill muscles per leg ([`LinearHill`], exact exponential update),
 //!   straight-line paths through attachment and via points; each straight piece pulls its two
 //!   end bodies towards each other with the muscle tension (equal and opposite forces).

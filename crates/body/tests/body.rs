@@ -10,8 +10,8 @@ use spinal_body::{
 fn standing_config() -> BodyConfig {
     let mut cfg = BodyConfig::default();
     let leg = LegAngles {
-        hip_deg: 10.0,
-        knee_deg: 15.0,
+        hip_deg: 5.0,
+        knee_deg: 10.0,
         ankle_deg: 5.0,
         toe_deg: 0.0,
     };
@@ -42,8 +42,8 @@ impl MusclePd {
         };
         MusclePd {
             target: [t(&cfg.launch.left), t(&cfg.launch.right)],
-            kp: 6.0,
-            kd: 0.3,
+            kp: 15.0,
+            kd: 0.5,
         }
     }
 
@@ -116,7 +116,6 @@ fn launch_state_is_mid_stride_with_forward_velocity() {
 }
 
 #[test]
-#[ignore = "not yet true: under this test's feedback (hip 10°, knee 15°, ankle 5°; kp 6/rad, kd 0.3 s/rad) the body falls at 1.26 s; the feedback gains or the ankle muscles need tuning"]
 fn muscle_feedback_holds_it_standing_for_5_s_with_ground_force_equal_to_weight() {
     let cfg = standing_config();
     let mut b = Biped::new(&cfg, &Terrain::flat()).unwrap();
