@@ -1,8 +1,11 @@
 //! Spiking-synapse tables in compressed sparse rows, one row per presynaptic neuron.
 //!
-//! Synapses of classes without plasticity go to [`PlainCsr`] (14 bytes per synapse: target
-//! pool, weight, delay); those with short-term plasticity go to [`StpCsr`], which also keeps
-//! each connection's relative factor `x`. Within a row, synapses keep their order in the spec
+//! Synapses of classes without plasticity go to [`PlainCsr`]: one 64-bit word per synapse
+//! (target pool, delay, and the index of its weight in a table of the distinct weights), 8
+//! bytes per synapse, so that delivering a spike reads one short contiguous run of memory;
+//! where a network has more than 65 536 distinct weights, the weights are kept per synapse
+//! instead (16 bytes per synapse). Those with short-term plasticity go to [`StpCsr`], which
+//! also keeps each connection's relative factor `x`. Within a row, synapses keep their order in the spec
 //! (a stable sort by `pre`), so the order in which increments are summed is fixed and runs
 //! are bit-for-bit reproducible.
 
@@ -12,12 +15,40 @@ use crate::spec::NetworkSpec;
 #[derive(Clone, Debug)]
 pub(crate) struct PlainCsr {
     pub(crate) off: Vec<usize>,
-    /// Pool index `class · n + post`.
-    pub(crate) target: Vec<u32>,
-    /// Increment per spike (S, or A for a current class).
+    /// Per synapse: pool index `class · n + post` (bits 0–31), delay in steps (bits 32–47),
+    /// index into `weights` (bits 48–63; 0 when `weights` is empty).
+    pub(crate) syn: Vec<u64>,
+    /// The distinct increments per spike (S, or A for a current class), at most 65 536; empty
+    /// when there are more, and then `weight` holds each synapse's.
+    pub(crate) weights: Vec<f64>,
     pub(crate) weight: Vec<f64>,
-    /// Delay in steps.
-    pub(crate) delay: Vec<u16>,
+}
+
+/// Distinct weights a [`PlainCsr`] table can index.
+const MAX_WEIGHTS: usize = 1 << 16;
+
+/// Packs a plain synapse into its table word.
+#[inline]
+pub(crate) fn pack(target: u32, delay: u16, weight_index: u16) -> u64 {
+    target as u64 | (delay as u64) << 32 | (weight_index as u64) << 48
+}
+
+/// Target pool of a packed synapse.
+#[inline(always)]
+pub(crate) fn target(w: u64) -> u32 {
+    w as u32
+}
+
+/// Delay (steps) of a packed synapse.
+#[inline(always)]
+pub(crate) fn delay(w: u64) -> usize {
+    (w >> 32) as u16 as usize
+}
+
+/// Weight index of a packed synapse.
+#[inline(always)]
+pub(crate) fn weight_index(w: u64) -> usize {
+    (w >> 48) as usize
 }
 
 /// Rows of synapses with short-term plasticity.
@@ -59,10 +90,28 @@ pub(crate) fn build(spec: &NetworkSpec, has_stp: &[bool]) -> (PlainCsr, StpCsr) 
             .map(|s| s.pre.index()),
     );
     let np = poff[n];
+    // The distinct plain weights (by bit pattern), in order of first appearance, unless
+    // there are too many to index.
+    let mut index: std::collections::BTreeMap<u64, u16> = std::collections::BTreeMap::new();
+    let mut weights: Vec<f64> = Vec::new();
+    for s in spec.spiking.iter().filter(|s| !is_stp(s)) {
+        if weights.len() > MAX_WEIGHTS {
+            break;
+        }
+        index.entry(s.g_max.to_bits()).or_insert_with(|| {
+            weights.push(s.g_max);
+            (weights.len() - 1) as u16
+        });
+    }
+    let dict = weights.len() <= MAX_WEIGHTS;
+    if !dict {
+        weights.clear();
+        index.clear();
+    }
     let mut plain = PlainCsr {
-        target: vec![0; np],
-        weight: vec![0.0; np],
-        delay: vec![0; np],
+        syn: vec![0; np],
+        weights,
+        weight: if dict { Vec::new() } else { vec![0.0; np] },
         off: poff.clone(),
     };
     let soff = offsets(
@@ -98,18 +147,26 @@ pub(crate) fn build(spec: &NetworkSpec, has_stp: &[bool]) -> (PlainCsr, StpCsr) 
         } else {
             let j = pfill[p];
             pfill[p] += 1;
-            plain.target[j] = pool(s);
-            plain.weight[j] = s.g_max;
-            plain.delay[j] = d;
+            if dict {
+                plain.syn[j] = pack(pool(s), d, index[&s.g_max.to_bits()]);
+            } else {
+                plain.syn[j] = pack(pool(s), d, 0);
+                plain.weight[j] = s.g_max;
+            }
         }
     }
     (plain, stp)
 }
 
 impl PlainCsr {
-    /// Bytes held per synapse (row offsets amortised separately).
+    /// Number of synapses.
+    pub(crate) fn len(&self) -> usize {
+        self.syn.len()
+    }
+
+    /// Heap bytes held.
     pub(crate) fn heap_bytes(&self) -> usize {
-        self.off.len() * 8 + self.target.len() * (4 + 8 + 2)
+        (self.off.len() + self.syn.len() + self.weights.len() + self.weight.len()) * 8
     }
 }
 

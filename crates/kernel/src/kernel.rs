@@ -9,7 +9,7 @@ use crate::spec::{
     ElectricalSynSpec, GradedSynSpec, InputId, NetworkSpec, NeuronId, OutputId, StpMode,
     SynClassId, SynKind, Transfer,
 };
-use crate::state::{AhpTable, Params, F_ACC, F_NOISE_UNIFORM, F_NOISE_WHITE};
+use crate::state::{AhpTable, Params, F_ACC, F_NOISE_UNIFORM, F_NOISE_WHITE, F_RESET, F_SPIKING};
 use crate::validate::validate;
 
 /// Per-class constants for the membrane update and the pool decay.
@@ -36,7 +36,8 @@ pub(crate) struct Classes {
 pub struct MemoryUse {
     /// Number of spiking synapses.
     pub synapses: usize,
-    /// The CSR tables (targets, weights, delays, plasticity state, row offsets).
+    /// The CSR tables (packed target/delay/weight-index words, the weight table, plasticity
+    /// state, row offsets).
     pub synapse_table_bytes: usize,
     /// The delay rings: event lists, the dense overflow ring where there is one, and the
     /// arrival vector (see `ring.rs`).
@@ -73,8 +74,8 @@ pub struct Kernel {
     /// Step scratch: total conductance G and current numerator J of each neuron (S, A).
     pub(crate) g_tot: Vec<f64>,
     pub(crate) j_tot: Vec<f64>,
-    /// Step scratch: 1 where a neuron crosses threshold this step (plain mode).
-    pub(crate) fire: Vec<u8>,
+    /// Every neuron is spiking with reset (plain mode then does not read the flags).
+    pub(crate) uniform_lif: bool,
     // Inputs.
     pub(crate) in_neuron: Vec<u32>,
     pub(crate) in_transfer: Vec<Transfer>,
@@ -86,15 +87,19 @@ pub struct Kernel {
     // State.
     /// j_const + the neuron's input currents (A).
     pub(crate) j_base: Vec<f64>,
+    /// Membrane potentials as reported: v_peak for the neurons that spiked in the last step
+    /// (their state potentials are in `spike_v`, and go back at the start of the next step).
     pub(crate) v: Vec<f64>,
-    pub(crate) v_out: Vec<f64>,
     pub(crate) theta: Vec<f64>,
-    pub(crate) ref_cnt: Vec<u32>,
+    /// A neuron is refractory during step t (t = `steps` at its start) iff t < ref_until.
+    pub(crate) ref_until: Vec<u64>,
     /// Pooled spiking-synapse conductances (S) or currents (A), `class · n + neuron`.
     pub(crate) pool: Vec<f64>,
     /// Step index of each neuron's last spike (for the lazy STP recovery).
     pub(crate) last_spike: Vec<u64>,
     pub(crate) spikes: Vec<NeuronId>,
+    /// State potential of each neuron in `spikes` (v_reset, or v itself without reset).
+    pub(crate) spike_v: Vec<f64>,
     pub(crate) steps: u64,
     pub(crate) rng: Rng,
     pub(crate) stp_enabled: bool,
@@ -202,6 +207,10 @@ impl Kernel {
             .flags
             .iter()
             .all(|&f| f & (F_NOISE_UNIFORM | F_NOISE_WHITE | F_ACC) == 0);
+        let uniform_lif = p
+            .flags
+            .iter()
+            .all(|&f| f & (F_SPIKING | F_RESET) == F_SPIKING | F_RESET);
         let leak_only = extra.is_empty() && cls.cg.iter().all(|&g| g == 0.0);
         let mut kernel = Kernel {
             dt,
@@ -209,7 +218,6 @@ impl Kernel {
             n,
             j_base: p.j_const.clone(),
             v: p.v_init.clone(),
-            v_out: p.v_init.clone(),
             theta: p.theta0.clone(),
             p,
             cls,
@@ -224,7 +232,7 @@ impl Kernel {
             leak_only,
             g_tot: vec![0.0; n],
             j_tot: vec![0.0; n],
-            fire: vec![0; n],
+            uniform_lif,
             plain: plain_csr,
             stp,
             rings,
@@ -234,10 +242,11 @@ impl Kernel {
             in_off,
             in_by_neuron,
             outputs: spec.outputs.iter().map(|o| o.neuron.0).collect(),
-            ref_cnt: vec![0; n],
+            ref_until: vec![0; n],
             pool: vec![0.0; nk * n],
             last_spike: vec![0; n],
             spikes: Vec::with_capacity(n),
+            spike_v: Vec::with_capacity(n),
             steps: 0,
             rng: Rng::new(spec.seed),
             stp_enabled: true,
@@ -250,14 +259,14 @@ impl Kernel {
     /// seed, so a run after `reset` repeats the first one exactly. Input currents return to 0.
     pub fn reset(&mut self) {
         self.v.clone_from(&self.p.v_init);
-        self.v_out.clone_from(&self.p.v_init);
         self.theta.clone_from(&self.p.theta0);
         self.j_base.clone_from(&self.p.j_const);
         self.in_current.fill(0.0);
-        self.ref_cnt.fill(0);
+        self.ref_until.fill(0);
         self.pool.fill(0.0);
         self.last_spike.fill(0);
         self.spikes.clear();
+        self.spike_v.clear();
         self.rings.clear();
         self.stp.x.fill(1.0);
         self.ahp.g.fill(0.0);
@@ -322,12 +331,12 @@ impl Kernel {
     /// # Panics
     /// If `id` is out of range.
     pub fn voltage(&self, id: NeuronId) -> f64 {
-        self.v_out[id.index()]
+        self.v[id.index()]
     }
 
     /// All membrane potentials (V), indexed by neuron (as [`Kernel::voltage`]).
     pub fn voltages(&self) -> &[f64] {
-        &self.v_out
+        &self.v
     }
 
     /// The neurons that fired in the last step, in increasing index order.
@@ -340,7 +349,7 @@ impl Kernel {
     /// # Panics
     /// If `id` is out of range.
     pub fn output(&self, id: OutputId) -> f64 {
-        self.v_out[self.outputs[id.index()] as usize]
+        self.v[self.outputs[id.index()] as usize]
     }
 
     /// Current firing threshold (V) of `id` (θ0 unless it accommodates).
@@ -382,7 +391,6 @@ impl Kernel {
         let state = [
             &self.j_base,
             &self.v,
-            &self.v_out,
             &self.theta,
             &self.ex_g,
             &self.ex_j,
@@ -397,18 +405,18 @@ impl Kernel {
             .sum::<usize>()
             + b(p.ref_steps.as_slice())
             + b(p.flags.as_slice())
-            + b(self.fire.as_slice())
-            + b(self.ref_cnt.as_slice())
+            + b(self.ref_until.as_slice())
             + b(self.last_spike.as_slice())
             + b(self.in_off.as_slice())
             + b(self.ahp.slot.as_slice())
             + self.spikes.capacity() * 4
+            + self.spike_v.capacity() * 8
     }
 
     /// Heap memory of the kernel, by part (for reporting bytes per synapse).
     pub fn memory(&self) -> MemoryUse {
         MemoryUse {
-            synapses: self.plain.target.len() + self.stp.target.len(),
+            synapses: self.plain.len() + self.stp.target.len(),
             synapse_table_bytes: self.plain.heap_bytes() + self.stp.heap_bytes(),
             ring_bytes: self.rings.heap_bytes(),
             neuron_bytes: self.neuron_bytes(),

@@ -76,21 +76,25 @@ impl Rings {
     }
 
     /// Adds `w` to pool `target` arriving `d ≥ 1` steps from now.
-    #[inline(always)]
+    #[cfg(test)]
     pub(crate) fn push(&mut self, target: u32, d: usize, w: f64) {
-        let mut slot = self.cur + d;
-        if slot >= self.slots {
-            slot -= self.slots;
-        }
-        let l = self.len[slot];
-        if l < self.cap {
-            let e = slot * self.cap + l;
-            self.target[e] = target;
-            self.weight[e] = w;
-            self.len[slot] = l + 1;
-        } else {
-            self.overflow[slot * self.width + target as usize] += w;
-            self.spilled[slot] = true;
+        self.sender().push(target, d, w);
+    }
+
+    /// A view for sending many events: the buffers as local slices, so that a loop over
+    /// synapses keeps them in registers.
+    #[inline(always)]
+    pub(crate) fn sender(&mut self) -> Sender<'_> {
+        Sender {
+            cur: self.cur,
+            slots: self.slots,
+            cap: self.cap,
+            width: self.width,
+            len: &mut self.len,
+            target: &mut self.target,
+            weight: &mut self.weight,
+            overflow: &mut self.overflow,
+            spilled: &mut self.spilled,
         }
     }
 
@@ -146,6 +150,40 @@ impl Rings {
             + b(self.overflow.as_slice())
             + b(self.spilled.as_slice())
             + b(self.arrive.as_slice())
+    }
+}
+
+/// See [`Rings::sender`].
+pub(crate) struct Sender<'a> {
+    cur: usize,
+    slots: usize,
+    cap: usize,
+    width: usize,
+    len: &'a mut [usize],
+    target: &'a mut [u32],
+    weight: &'a mut [f64],
+    overflow: &'a mut [f64],
+    spilled: &'a mut [bool],
+}
+
+impl Sender<'_> {
+    /// Adds `w` to pool `target` arriving `d ≥ 1` steps from now.
+    #[inline(always)]
+    pub(crate) fn push(&mut self, target: u32, d: usize, w: f64) {
+        let mut slot = self.cur + d;
+        if slot >= self.slots {
+            slot -= self.slots;
+        }
+        let l = self.len[slot];
+        if l < self.cap {
+            let e = slot * self.cap + l;
+            self.target[e] = target;
+            self.weight[e] = w;
+            self.len[slot] = l + 1;
+        } else {
+            self.overflow[slot * self.width + target as usize] += w;
+            self.spilled[slot] = true;
+        }
     }
 }
 

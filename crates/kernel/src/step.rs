@@ -1,6 +1,7 @@
 //! One integration step. The order of events is documented in the crate docs; the numbered
 //! phases below follow it.
 
+use crate::csr;
 use crate::fastexp::exp_neg;
 use crate::kernel::Kernel;
 use crate::models::gap;
@@ -10,6 +11,13 @@ use crate::state::{F_ACC, F_NOISE_UNIFORM, F_NOISE_WHITE, F_RESET, F_SPIKING};
 /// Advances `k` by one step; returns the lowest-index diverged neuron and its potential.
 pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
     let dt = k.dt;
+
+    // The neurons that spiked in the last step report v_peak in `v`; their state returns.
+    for (&NeuronId(i), &vs) in k.spikes.iter().zip(&k.spike_v) {
+        k.v[i as usize] = vs;
+    }
+    k.spikes.clear();
+    k.spike_v.clear();
 
     // 1. Sparse contributions, from the potentials at the start of the step.
     for &i in &k.extra {
@@ -28,7 +36,6 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
 
     // 2.–4. Totals per neuron, with the pools' decay and this step's arrivals; then the
     // membrane update, accommodation, detection and reset.
-    k.spikes.clear();
     k.rings.consume();
     totals(k);
     let diverged = if k.plain_mode {
@@ -39,42 +46,76 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
 
     // 5. Deliver this step's spikes: increments into the pools (delay 0) or the rings.
     let step_index = k.steps;
-    for &NeuronId(pre) in &k.spikes {
-        let pre = pre as usize;
-        let pl = &k.plain;
-        for s in pl.off[pre]..pl.off[pre + 1] {
-            let d = pl.delay[s] as usize;
-            if d == 0 {
-                k.pool[pl.target[s] as usize] += pl.weight[s];
+    let mut tx = k.rings.sender();
+    let pool = &mut k.pool[..];
+    let pl = &k.plain;
+    let (p_off, p_syn, p_weights, p_weight) =
+        (&pl.off[..], &pl.syn[..], &pl.weights[..], &pl.weight[..]);
+    let st = &mut k.stp;
+    let (s_off, s_target, s_weight, s_delay, s_class, s_x) = (
+        &st.off[..],
+        &st.target[..],
+        &st.weight[..],
+        &st.delay[..],
+        &st.class[..],
+        &mut st.x[..],
+    );
+    let last_spike = &mut k.last_spike[..];
+    for batch in k.spikes.chunks(TOUCH_BATCH) {
+        touch_rows(p_off, p_syn, batch);
+        for &NeuronId(pre) in batch {
+            let pre = pre as usize;
+            let row = p_off[pre]..p_off[pre + 1];
+            if p_weight.is_empty() {
+                for &w in &p_syn[row] {
+                    let amp = p_weights[csr::weight_index(w)];
+                    let d = csr::delay(w);
+                    if d == 0 {
+                        pool[csr::target(w) as usize] += amp;
+                    } else {
+                        tx.push(csr::target(w), d, amp);
+                    }
+                }
             } else {
-                k.rings.push(pl.target[s], d, pl.weight[s]);
+                for (&w, &amp) in p_syn[row.clone()].iter().zip(&p_weight[row]) {
+                    let d = csr::delay(w);
+                    if d == 0 {
+                        pool[csr::target(w) as usize] += amp;
+                    } else {
+                        tx.push(csr::target(w), d, amp);
+                    }
+                }
             }
-        }
-        let st = &mut k.stp;
-        let elapsed = (step_index - k.last_spike[pre]) as f64;
-        for s in st.off[pre]..st.off[pre + 1] {
-            let amp = if k.stp_enabled {
-                let c = st.class[s] as usize;
-                // Recovery since the last spike of `pre`, exact: x → 1 with τ_rec.
-                let x = 1.0 + (st.x[s] - 1.0) * (-elapsed * k.cls.stp_dt_over_tau[c]).exp();
-                let f = k.cls.stp_factor[c];
-                st.x[s] = if k.cls.stp_mult[c] {
-                    x * f
+            let row = s_off[pre]..s_off[pre + 1];
+            if row.is_empty() {
+                last_spike[pre] = step_index;
+                continue;
+            }
+            let elapsed = (step_index - last_spike[pre]) as f64;
+            for s in row {
+                let amp = if k.stp_enabled {
+                    let c = s_class[s] as usize;
+                    // Recovery since the last spike of `pre`, exact: x → 1 with τ_rec.
+                    let x = 1.0 + (s_x[s] - 1.0) * (-elapsed * k.cls.stp_dt_over_tau[c]).exp();
+                    let f = k.cls.stp_factor[c];
+                    s_x[s] = if k.cls.stp_mult[c] {
+                        x * f
+                    } else {
+                        x + (f - 1.0)
+                    };
+                    s_weight[s] * x.max(0.0)
                 } else {
-                    x + (f - 1.0)
+                    s_weight[s]
                 };
-                st.weight[s] * x.max(0.0)
-            } else {
-                st.weight[s]
-            };
-            let d = st.delay[s] as usize;
-            if d == 0 {
-                k.pool[st.target[s] as usize] += amp;
-            } else {
-                k.rings.push(st.target[s], d, amp);
+                let d = s_delay[s] as usize;
+                if d == 0 {
+                    pool[s_target[s] as usize] += amp;
+                } else {
+                    tx.push(s_target[s], d, amp);
+                }
             }
+            last_spike[pre] = step_index;
         }
-        k.last_spike[pre] = step_index;
     }
 
     // 6. AHP conductances decay, and jump at this step's spikes.
@@ -91,6 +132,30 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
     k.rings.advance();
     k.steps += 1;
     diverged
+}
+
+/// Spikes whose synapse rows [`touch_rows`] reads ahead at a time.
+const TOUCH_BATCH: usize = 32;
+
+/// Reads one word per cache line of the plain synapse rows of `spikes`. The rows are cold
+/// (the table is far larger than the cache and the firing neurons random); these loads are
+/// independent of each other, so the memory system serves many at once, while the
+/// delivery loop, one synapse at a time, would wait for each line in turn. A software
+/// prefetch, written as plain loads.
+#[inline]
+fn touch_rows(off: &[usize], syn: &[u64], spikes: &[NeuronId]) {
+    const WORDS_PER_LINE: usize = 64 / std::mem::size_of::<u64>();
+    let mut acc = 0u64;
+    for &NeuronId(pre) in spikes {
+        let row = &syn[off[pre as usize]..off[pre as usize + 1]];
+        for &w in row.iter().step_by(WORDS_PER_LINE) {
+            acc ^= w;
+        }
+        if let Some(&w) = row.last() {
+            acc ^= w;
+        }
+    }
+    std::hint::black_box(acc);
 }
 
 /// G and J of every neuron into `g_tot`/`j_tot` (G only where some conductance can reach a
@@ -169,19 +234,33 @@ fn totals(k: &mut Kernel) {
     }
 }
 
-/// The membrane pass when no neuron has noise or accommodation: branch-free over all neurons
-/// (the threshold crossings are marked in `fire`), then a sparse pass over the crossings that
-/// records the spikes in index order and applies refractoriness, reset and `v_peak`.
+/// The membrane pass when no neuron has noise or accommodation: no random numbers, no
+/// threshold dynamics, so a lean loop; specialised on whether only the leak conducts and on
+/// whether every neuron spikes and resets (then the flags are not read).
 fn membrane_plain(k: &mut Kernel) -> Option<(u32, f64)> {
+    match (k.leak_only, k.uniform_lif) {
+        (true, true) => membrane_lean::<true, true>(k),
+        (true, false) => membrane_lean::<true, false>(k),
+        (false, true) => membrane_lean::<false, true>(k),
+        (false, false) => membrane_lean::<false, false>(k),
+    }
+}
+
+/// `if c { a } else { b }` without a branch (the refractory case is too irregular to predict).
+#[inline(always)]
+fn select(c: bool, a: f64, b: f64) -> f64 {
+    let m = 0u64.wrapping_sub(c as u64);
+    f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
+}
+
+#[inline(always)]
+fn membrane_lean<const LEAK_ONLY: bool, const UNIFORM: bool>(k: &mut Kernel) -> Option<(u32, f64)> {
     let n = k.n;
+    let t = k.steps;
     let p = &k.p;
-    let (v, v_out, ref_cnt, fire) = (
-        &mut k.v[..n],
-        &mut k.v_out[..n],
-        &mut k.ref_cnt[..n],
-        &mut k.fire[..n],
-    );
-    let (theta, j_tot, g_tot) = (&k.theta[..n], &k.j_tot[..n], &k.g_tot[..n]);
+    let (v, until) = (&mut k.v[..n], &mut k.ref_until[..n]);
+    let (theta, j_tot) = (&k.theta[..n], &k.j_tot[..n]);
+    let g_tot = if LEAK_ONLY { &[][..] } else { &k.g_tot[..n] };
     let (g_leak, inv_g_leak, d_leak, dt_over_c, v_reset, flags) = (
         &p.g_leak[..n],
         &p.inv_g_leak[..n],
@@ -190,78 +269,43 @@ fn membrane_plain(k: &mut Kernel) -> Option<(u32, f64)> {
         &p.v_reset[..n],
         &p.flags[..n],
     );
-    let mut bad = false;
-    if k.leak_only {
-        for i in 0..n {
-            let v0 = v[i];
-            let r = ref_cnt[i];
-            let refractory = r > 0;
-            let f = flags[i];
-            let v_inf = j_tot[i] * inv_g_leak[i];
-            let vi = v_inf + (v0 - v_inf) * d_leak[i];
-            let v1 = if refractory & (f & F_RESET != 0) {
-                v_reset[i]
-            } else {
-                vi
-            };
-            ref_cnt[i] = r - refractory as u32;
-            fire[i] = (!refractory & (f & F_SPIKING != 0) & (v1 >= theta[i])) as u8;
-            bad |= !(v1.abs() <= 1.0);
-            v[i] = v1;
-            v_out[i] = v1;
-        }
-    } else {
-        for i in 0..n {
-            let v0 = v[i];
-            let r = ref_cnt[i];
-            let refractory = r > 0;
-            let f = flags[i];
+    let (ref_steps, v_peak) = (&p.ref_steps[..n], &p.v_peak[..n]);
+    let (spikes, spike_v) = (&mut k.spikes, &mut k.spike_v);
+    let mut diverged = None;
+    for i in 0..n {
+        let v0 = v[i];
+        let refractory = t < until[i];
+        let jt = j_tot[i];
+        // Exact for G and J held over the step: v → v∞ with time constant C/G; where only
+        // the leak conducts, the decay factor and 1/G are constants.
+        let (d, v_inf) = if LEAK_ONLY {
+            (d_leak[i], jt * inv_g_leak[i])
+        } else {
             let gt = g_tot[i];
-            let jt = j_tot[i];
-            // Exact for G and J held over the step: v → v∞ with time constant C/G; where
-            // only the leak conducts the decay factor and 1/G are constants.
             let leak = gt == g_leak[i];
             let e = exp_neg(-gt * dt_over_c[i]);
-            let d = if leak { d_leak[i] } else { e };
-            let v_inf = if leak { jt * inv_g_leak[i] } else { jt / gt };
-            let vi = v_inf + (v0 - v_inf) * d;
-            let v1 = if refractory & (f & F_RESET != 0) {
-                v_reset[i]
-            } else {
-                vi
-            };
-            ref_cnt[i] = r - refractory as u32;
-            fire[i] = (!refractory & (f & F_SPIKING != 0) & (v1 >= theta[i])) as u8;
-            bad |= !(v1.abs() <= 1.0);
+            (
+                select(leak, d_leak[i], e),
+                select(leak, jt * inv_g_leak[i], jt / gt),
+            )
+        };
+        let vi = v_inf + (v0 - v_inf) * d;
+        let (reset, spiking) = if UNIFORM {
+            (true, true)
+        } else {
+            (flags[i] & F_RESET != 0, flags[i] & F_SPIKING != 0)
+        };
+        let v1 = select(refractory & reset, v_reset[i], vi);
+        if (v1.is_nan() || v1.abs() > 1.0) && diverged.is_none() {
+            diverged = Some((i as u32, v1));
+        }
+        if !refractory & spiking & (v1 >= theta[i]) {
+            spikes.push(NeuronId(i as u32));
+            spike_v.push(if reset { v_reset[i] } else { v1 });
+            until[i] = t + 1 + ref_steps[i] as u64;
+            v[i] = v_peak[i];
+        } else {
             v[i] = v1;
-            v_out[i] = v1;
-        }
-    }
-    // v_out holds every v1 until the crossings below overwrite theirs.
-    let diverged = if bad {
-        v_out
-            .iter()
-            .position(|x| !(x.abs() <= 1.0))
-            .map(|i| (i as u32, v_out[i]))
-    } else {
-        None
-    };
-    let (ref_steps, v_peak) = (&p.ref_steps[..n], &p.v_peak[..n]);
-    let spikes = &mut k.spikes;
-    for (c, chunk) in fire.chunks(8).enumerate() {
-        if chunk.iter().all(|&x| x == 0) {
-            continue;
-        }
-        for (j, &x) in chunk.iter().enumerate() {
-            if x != 0 {
-                let i = c * 8 + j;
-                spikes.push(NeuronId(i as u32));
-                ref_cnt[i] = ref_steps[i];
-                if flags[i] & F_RESET != 0 {
-                    v[i] = v_reset[i];
-                }
-                v_out[i] = v_peak[i];
-            }
         }
     }
     diverged
@@ -273,16 +317,12 @@ fn membrane_general(k: &mut Kernel) -> Option<(u32, f64)> {
     let n = k.n;
     let mut diverged: Option<(u32, f64)> = None;
     let p = &k.p;
-    let (v, v_out, theta, ref_cnt) = (
-        &mut k.v[..n],
-        &mut k.v_out[..n],
-        &mut k.theta[..n],
-        &mut k.ref_cnt[..n],
-    );
+    let t = k.steps;
+    let (v, theta, until) = (&mut k.v[..n], &mut k.theta[..n], &mut k.ref_until[..n]);
     let (g_tot, j_tot) = (&k.g_tot[..n], &k.j_tot[..n]);
     let leak_only = k.leak_only;
     let rng = &mut k.rng;
-    let spikes = &mut k.spikes;
+    let (spikes, spike_v) = (&mut k.spikes, &mut k.spike_v);
     for i in 0..n {
         let v0 = v[i];
         let gt = if leak_only { p.g_leak[i] } else { g_tot[i] };
@@ -291,10 +331,7 @@ fn membrane_general(k: &mut Kernel) -> Option<(u32, f64)> {
         if flags & F_NOISE_WHITE != 0 {
             jt += p.noise_amp[i] * rng.normal();
         }
-        let refractory = ref_cnt[i] > 0;
-        if refractory {
-            ref_cnt[i] -= 1;
-        }
+        let refractory = t < until[i];
         let mut v1 = if refractory && flags & F_RESET != 0 {
             p.v_reset[i]
         } else {
@@ -320,17 +357,16 @@ fn membrane_general(k: &mut Kernel) -> Option<(u32, f64)> {
         if (v1.is_nan() || v1.abs() > 1.0) && diverged.is_none() {
             diverged = Some((i as u32, v1));
         }
-        let mut out = v1;
         if flags & F_SPIKING != 0 && !refractory && v1 >= theta[i] {
             spikes.push(NeuronId(i as u32));
-            ref_cnt[i] = p.ref_steps[i];
+            until[i] = t + 1 + p.ref_steps[i] as u64;
             if flags & F_RESET != 0 {
                 v1 = p.v_reset[i];
             }
-            out = p.v_peak[i];
+            spike_v.push(v1);
+            v1 = p.v_peak[i];
         }
         v[i] = v1;
-        v_out[i] = out;
     }
     diverged
 }
