@@ -93,6 +93,8 @@ pub struct Kernel {
     pub(crate) theta: Vec<f64>,
     /// A neuron is refractory during step t (t = `steps` at its start) iff t < ref_until.
     pub(crate) ref_until: Vec<u64>,
+    /// Plain mode: the neurons with reset that are refractory in the coming step.
+    pub(crate) refractory: Vec<u32>,
     /// Pooled spiking-synapse conductances (S) or currents (A), `class · n + neuron`.
     pub(crate) pool: Vec<f64>,
     /// Step index of each neuron's last spike (for the lazy STP recovery).
@@ -243,6 +245,7 @@ impl Kernel {
             in_by_neuron,
             outputs: spec.outputs.iter().map(|o| o.neuron.0).collect(),
             ref_until: vec![0; n],
+            refractory: Vec::with_capacity(n),
             pool: vec![0.0; nk * n],
             last_spike: vec![0; n],
             spikes: Vec::with_capacity(n),
@@ -263,6 +266,7 @@ impl Kernel {
         self.j_base.clone_from(&self.p.j_const);
         self.in_current.fill(0.0);
         self.ref_until.fill(0);
+        self.refractory.clear();
         self.pool.fill(0.0);
         self.last_spike.fill(0);
         self.spikes.clear();
@@ -411,6 +415,7 @@ impl Kernel {
             + b(self.ahp.slot.as_slice())
             + self.spikes.capacity() * 4
             + self.spike_v.capacity() * 8
+            + self.refractory.capacity() * 4
     }
 
     /// Heap memory of the kernel, by part (for reporting bytes per synapse).
@@ -434,5 +439,40 @@ impl Kernel {
                 v,
             }),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Kernel;
+    use crate::bench_networks::random_network_conductance;
+    use crate::ring::Rings;
+
+    #[test]
+    fn ring_overflow_changes_nothing_but_rounding() {
+        let spec = random_network_conductance(400, 40, 11);
+        let mut a = Kernel::new(&spec).unwrap();
+        let mut b = Kernel::new(&spec).unwrap();
+        assert!(a.rings.cap >= 400 / 2);
+        // Three events per slot: nearly every increment goes through the dense overflow.
+        b.rings = Rings::with_capacity(a.rings.slots, a.rings.width, 3);
+        let mut spikes = 0;
+        for _ in 0..1_000 {
+            a.step().unwrap();
+            b.step().unwrap();
+            assert_eq!(a.spikes(), b.spikes());
+            spikes += a.spikes().len();
+            for (x, y) in a.voltages().iter().zip(b.voltages()) {
+                assert!((x - y).abs() < 1e-12, "{x} vs {y}");
+            }
+        }
+        assert!(spikes > 500, "{spikes} spikes");
+        // Both are reproducible after a reset.
+        let v = b.voltages().to_vec();
+        b.reset();
+        for _ in 0..1_000 {
+            b.step().unwrap();
+        }
+        assert_eq!(v, b.voltages());
     }
 }

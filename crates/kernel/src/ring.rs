@@ -75,6 +75,16 @@ impl Rings {
         }
     }
 
+    /// Rings whose lists hold `cap` events (to exercise the overflow path).
+    #[cfg(test)]
+    pub(crate) fn with_capacity(max_delay: usize, width: usize, cap: usize) -> Rings {
+        let mut r = Rings::new(max_delay, width, usize::MAX, 0);
+        r.cap = cap;
+        r.target = vec![0; max_delay * cap];
+        r.weight = vec![0.0; max_delay * cap];
+        r
+    }
+
     /// Adds `w` to pool `target` arriving `d ≥ 1` steps from now.
     #[cfg(test)]
     pub(crate) fn push(&mut self, target: u32, d: usize, w: f64) {

@@ -234,27 +234,47 @@ fn totals(k: &mut Kernel) {
     }
 }
 
-/// The membrane pass when no neuron has noise or accommodation: no random numbers, no
-/// threshold dynamics, so a lean loop; specialised on whether only the leak conducts and on
-/// whether every neuron spikes and resets (then the flags are not read).
+/// The membrane pass when no neuron has noise or accommodation (no random numbers, no
+/// threshold dynamics), specialised on whether only the leak conducts and on whether every
+/// neuron spikes and resets (then the flags are not read).
+///
+/// Blocks of [`BLOCK`] neurons are integrated without a branch, as if none were refractory;
+/// only a block where some potential reaches threshold or leaves ±1 V takes the per-neuron
+/// path (refractoriness, reset, spike, divergence). The refractory neurons with reset, listed
+/// in `refractory`, then get `v_reset`. The results are those of the one-neuron-at-a-time
+/// order of events in the crate docs, bit for bit.
 fn membrane_plain(k: &mut Kernel) -> Option<(u32, f64)> {
     match (k.leak_only, k.uniform_lif) {
-        (true, true) => membrane_lean::<true, true>(k),
-        (true, false) => membrane_lean::<true, false>(k),
-        (false, true) => membrane_lean::<false, true>(k),
-        (false, false) => membrane_lean::<false, false>(k),
+        (true, true) => membrane_blocks::<true, true>(k),
+        (true, false) => membrane_blocks::<true, false>(k),
+        (false, true) => membrane_blocks::<false, true>(k),
+        (false, false) => membrane_blocks::<false, false>(k),
     }
 }
 
-/// `if c { a } else { b }` without a branch (the refractory case is too irregular to predict).
+/// Neurons per block of the plain membrane pass.
+const BLOCK: usize = 8;
+
+/// Whether a potential is a divergence (NaN or beyond ±1 V).
 #[inline(always)]
-fn select(c: bool, a: f64, b: f64) -> f64 {
-    let m = 0u64.wrapping_sub(c as u64);
-    f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
+fn bad(v: f64) -> bool {
+    v.is_nan() | (v.abs() > 1.0)
+}
+
+/// The lower-index of two divergences.
+#[inline]
+fn first(a: Option<(u32, f64)>, b: Option<(u32, f64)>) -> Option<(u32, f64)> {
+    match (a, b) {
+        (Some(x), Some(y)) => Some(if y.0 < x.0 { y } else { x }),
+        (x, None) => x,
+        (None, y) => y,
+    }
 }
 
 #[inline(always)]
-fn membrane_lean<const LEAK_ONLY: bool, const UNIFORM: bool>(k: &mut Kernel) -> Option<(u32, f64)> {
+fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool>(
+    k: &mut Kernel,
+) -> Option<(u32, f64)> {
     let n = k.n;
     let t = k.steps;
     let p = &k.p;
@@ -272,34 +292,49 @@ fn membrane_lean<const LEAK_ONLY: bool, const UNIFORM: bool>(k: &mut Kernel) -> 
     let (ref_steps, v_peak) = (&p.ref_steps[..n], &p.v_peak[..n]);
     let (spikes, spike_v) = (&mut k.spikes, &mut k.spike_v);
     let mut diverged = None;
-    for i in 0..n {
-        let v0 = v[i];
-        let refractory = t < until[i];
-        let jt = j_tot[i];
-        // Exact for G and J held over the step: v → v∞ with time constant C/G; where only
-        // the leak conducts, the decay factor and 1/G are constants.
+
+    // The exact update for G and J held over the step: v → v∞ with time constant C/G; where
+    // only the leak conducts, the decay factor and 1/G are constants.
+    #[inline(always)]
+    fn integrate<const LEAK_ONLY: bool>(
+        v0: f64,
+        jt: f64,
+        gt: f64,
+        gl: f64,
+        ig: f64,
+        dl: f64,
+        dc: f64,
+    ) -> f64 {
         let (d, v_inf) = if LEAK_ONLY {
-            (d_leak[i], jt * inv_g_leak[i])
+            (dl, jt * ig)
         } else {
-            let gt = g_tot[i];
-            let leak = gt == g_leak[i];
-            let e = exp_neg(-gt * dt_over_c[i]);
+            let leak = gt == gl;
+            let e = exp_neg(-gt * dc);
             (
-                select(leak, d_leak[i], e),
-                select(leak, jt * inv_g_leak[i], jt / gt),
+                if leak { dl } else { e },
+                if leak { jt * ig } else { jt / gt },
             )
         };
-        let vi = v_inf + (v0 - v_inf) * d;
+        v_inf + (v0 - v_inf) * d
+    }
+
+    // The per-neuron path for neuron i, whose branch-free update left v1 in v[i].
+    let mut careful = |i: usize, v: &mut [f64], until: &mut [u64]| {
+        let refractory = t < until[i];
         let (reset, spiking) = if UNIFORM {
             (true, true)
         } else {
             (flags[i] & F_RESET != 0, flags[i] & F_SPIKING != 0)
         };
-        let v1 = select(refractory & reset, v_reset[i], vi);
-        if (v1.is_nan() || v1.abs() > 1.0) && diverged.is_none() {
+        let v1 = if refractory && reset {
+            v_reset[i]
+        } else {
+            v[i]
+        };
+        if bad(v1) && diverged.is_none() {
             diverged = Some((i as u32, v1));
         }
-        if !refractory & spiking & (v1 >= theta[i]) {
+        if spiking && !refractory && v1 >= theta[i] {
             spikes.push(NeuronId(i as u32));
             spike_v.push(if reset { v_reset[i] } else { v1 });
             until[i] = t + 1 + ref_steps[i] as u64;
@@ -307,8 +342,73 @@ fn membrane_lean<const LEAK_ONLY: bool, const UNIFORM: bool>(k: &mut Kernel) -> 
         } else {
             v[i] = v1;
         }
+    };
+
+    let full = n / BLOCK * BLOCK;
+    for base in (0..full).step_by(BLOCK) {
+        let r = base..base + BLOCK;
+        let mut hit = false;
+        {
+            let vb: &mut [f64; BLOCK] = (&mut v[r.clone()]).try_into().expect("block");
+            let blk = |a: &[f64]| -> [f64; BLOCK] { a[r.clone()].try_into().expect("block") };
+            let (jb, th, gl, ig, dl, dc) = (
+                blk(j_tot),
+                blk(theta),
+                blk(g_leak),
+                blk(inv_g_leak),
+                blk(d_leak),
+                blk(dt_over_c),
+            );
+            let gb = if LEAK_ONLY { [0.0; BLOCK] } else { blk(g_tot) };
+            for j in 0..BLOCK {
+                let v1 = integrate::<LEAK_ONLY>(vb[j], jb[j], gb[j], gl[j], ig[j], dl[j], dc[j]);
+                vb[j] = v1;
+                hit |= (v1 >= th[j]) | bad(v1);
+            }
+        }
+        if hit {
+            for i in r {
+                if (v[i] >= theta[i]) | bad(v[i]) {
+                    careful(i, v, until);
+                }
+            }
+        }
     }
-    diverged
+    for i in full..n {
+        let gt = if LEAK_ONLY { 0.0 } else { g_tot[i] };
+        let v1 = integrate::<LEAK_ONLY>(
+            v[i],
+            j_tot[i],
+            gt,
+            g_leak[i],
+            inv_g_leak[i],
+            d_leak[i],
+            dt_over_c[i],
+        );
+        v[i] = v1;
+        if (v1 >= theta[i]) | bad(v1) {
+            careful(i, v, until);
+        }
+    }
+
+    // Refractory neurons with reset are held at v_reset; those still refractory in the next
+    // step stay listed, and this step's spikes with a refractory period join them.
+    let refr = &mut k.refractory;
+    let mut held = None;
+    for &i in refr.iter() {
+        let i = i as usize;
+        v[i] = v_reset[i];
+        if bad(v_reset[i]) {
+            held = first(held, Some((i as u32, v_reset[i])));
+        }
+    }
+    refr.retain(|&i| until[i as usize] > t + 1);
+    for &NeuronId(i) in spikes.iter() {
+        if ref_steps[i as usize] > 0 && (UNIFORM || flags[i as usize] & F_RESET != 0) {
+            refr.push(i);
+        }
+    }
+    first(diverged, held)
 }
 
 /// The membrane pass for networks with noise or accommodation: one neuron at a time, in index
