@@ -18,9 +18,12 @@ fn general(spec: &NetworkSpec) -> NetworkSpec {
     s
 }
 
-/// Every reported potential (as bits) and every spike of `steps` steps, with a sensor
-/// pattern on the inputs; stops at the first divergence and returns it.
-fn run(spec: &NetworkSpec, steps: u64) -> (Vec<u64>, Vec<(u64, u32)>, Option<(u32, u64)>) {
+/// Every reported potential (as bits), every spike (step, neuron), and the divergence
+/// (neuron, potential bits) that ended the run, if one did.
+type Trace = (Vec<u64>, Vec<(u64, u32)>, Option<(u32, u64)>);
+
+/// Runs `steps` steps with a sensor pattern on the inputs; stops at the first divergence.
+fn run(spec: &NetworkSpec, steps: u64) -> Trace {
     let mut k = Kernel::new(spec).expect("valid spec");
     let mut vs = Vec::new();
     let mut spikes = Vec::new();
