@@ -172,7 +172,45 @@ fn totals(k: &mut Kernel) {
     let j_tot = &mut k.j_tot[..n];
     let j_base = &k.j_base[..n];
     let g_leak = &k.p.g_leak[..n];
-    if k.extra.is_empty() {
+    let cls = &k.cls;
+    let nk = cls.decay.len();
+    // The first class, without voltage dependence and where no sparse contribution exists
+    // (ex_g = ex_j = 0), starts the totals itself instead of adding to a copy of the base.
+    let fused = k.extra.is_empty() && nk > 0 && cls.vd_max[0] == 0.0;
+    if fused {
+        let pool = &mut k.pool[..n];
+        let arrive = &mut k.rings.arrive[..n];
+        let (decay, cj) = (cls.decay[0], cls.cj[0]);
+        if cls.cg[0] == 0.0 {
+            for (((p, a), j), &b) in pool
+                .iter_mut()
+                .zip(arrive.iter_mut())
+                .zip(j_tot.iter_mut())
+                .zip(j_base)
+            {
+                let g = *p;
+                *j = b + g;
+                *p = g * decay + std::mem::take(a);
+            }
+            if !leak_only {
+                g_tot.copy_from_slice(g_leak);
+            }
+        } else {
+            for (((((p, a), j), &b), g_t), &l) in pool
+                .iter_mut()
+                .zip(arrive.iter_mut())
+                .zip(j_tot.iter_mut())
+                .zip(j_base)
+                .zip(g_tot.iter_mut())
+                .zip(g_leak)
+            {
+                let g = *p;
+                *g_t = l + g;
+                *j = b + g * cj;
+                *p = g * decay + std::mem::take(a);
+            }
+        }
+    } else if k.extra.is_empty() {
         // ex_g = ex_j = 0 everywhere: adding them would change nothing.
         j_tot.copy_from_slice(j_base);
         if !leak_only {
@@ -186,9 +224,8 @@ fn totals(k: &mut Kernel) {
             *g = l + e;
         }
     }
-    let cls = &k.cls;
     let v = &k.v[..n];
-    for c in 0..cls.decay.len() {
+    for c in usize::from(fused)..nk {
         let pool = &mut k.pool[c * n..(c + 1) * n];
         let arrive = &mut k.rings.arrive[c * n..(c + 1) * n];
         let (decay, cg, cj) = (cls.decay[c], cls.cg[c], cls.cj[c]);
