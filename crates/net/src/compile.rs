@@ -306,7 +306,26 @@ fn build(net: &Network) -> CompiledKernel {
     let type_class: Vec<Option<k::SynClassId>> =
         type_keys.iter().map(|k| k.map(|k| class_of[&k])).collect();
 
-    let mut spiking = Vec::new();
+    // Spiking synapses are sorted by pre first: a counting sort into per-pre runs, each
+    // then sorted by the rest of the key (runs are a neuron's fan-out: short, in cache).
+    let mut run_start = vec![0usize; neurons.len() + 1];
+    for s in net.synapses() {
+        if s.ty().kind == SynKind::Spiking {
+            run_start[kid[s.pre().0 as usize].0 as usize + 1] += 1;
+        }
+    }
+    for i in 1..run_start.len() {
+        run_start[i] += run_start[i - 1];
+    }
+    let mut next = run_start.clone();
+    let blank = k::SpikingSynSpec {
+        pre: k::NeuronId(0),
+        post: k::NeuronId(0),
+        class: k::SynClassId(0),
+        g_max: 0.0,
+        delay_steps: 0,
+    };
+    let mut spiking = vec![blank; run_start[neurons.len()]];
     let mut graded = Vec::new();
     let mut electrical = Vec::new();
     for s in net.synapses() {
@@ -329,7 +348,8 @@ fn build(net: &Network) -> CompiledKernel {
                     class_of[&key_of(get(S::ESyn), get(S::Tau), get(S::StpFactor), get(S::StpTau))]
                 };
                 let steps = (get(S::Delay) / dt).round();
-                spiking.push(k::SpikingSynSpec {
+                let slot = &mut next[pre.0 as usize];
+                spiking[*slot] = k::SpikingSynSpec {
                     pre,
                     post,
                     class,
@@ -339,7 +359,8 @@ fn build(net: &Network) -> CompiledKernel {
                     } else {
                         0
                     },
-                });
+                };
+                *slot += 1;
             }
             SynKind::Graded => graded.push(k::GradedSynSpec {
                 pre,
@@ -362,11 +383,13 @@ fn build(net: &Network) -> CompiledKernel {
             }
         }
     }
-    spiking.sort_unstable_by(|a, b| {
-        (a.pre, a.post, a.class, a.delay_steps)
-            .cmp(&(b.pre, b.post, b.class, b.delay_steps))
-            .then(a.g_max.total_cmp(&b.g_max))
-    });
+    for w in run_start.windows(2) {
+        spiking[w[0]..w[1]].sort_unstable_by(|a, b| {
+            (a.post, a.class, a.delay_steps)
+                .cmp(&(b.post, b.class, b.delay_steps))
+                .then(a.g_max.total_cmp(&b.g_max))
+        });
+    }
     graded.sort_unstable_by(|a, b| {
         (a.pre, a.post).cmp(&(b.pre, b.post)).then_with(|| {
             [a.e_syn, a.g_max, a.v_lo, a.v_hi]

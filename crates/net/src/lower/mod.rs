@@ -20,9 +20,11 @@
 //! E0307–E0309 (values known to be wrong before checking), E0405 (body), E0501–E0503
 //! (expansion). Their documentation is in `check/doc.rs`.
 
+mod fx;
 mod names;
 mod value;
 
+use fx::FxHashMap;
 pub(crate) use names::suggest;
 pub(crate) use value::canon;
 use value::{Args, Typed, Val};
@@ -89,15 +91,36 @@ struct Env<'a> {
     vars: Vec<(&'a str, &'a IndexSet, usize)>,
     args: Rc<Args>,
     depth: u32,
+    /// Inside a module instance: the id of the first neuron the instance made. Every
+    /// instance of a module makes its neurons in the same order, so a path in the module
+    /// body names the neuron at the same offset from it in each (see [`Lowerer::hints`]).
+    inst_base: Option<u32>,
+    /// In the environment of a module body itself (not a loop in it): one past the last
+    /// neuron the instance made, known once it is expanded.
+    inst_end: Option<u32>,
 }
 
-/// Something resolved once every neuron exists.
-#[derive(Debug, Clone, Copy)]
-enum Pending<'a> {
-    Conn(&'a ast::Connection, Span),
-    Sense(&'a ast::SenseBinding, Span),
-    Motor(&'a ast::MotorBinding, Span),
+/// One connection of a [`Template`]: pre offset, post offset, type, arrow, declaration.
+type TemplateEdge = (u32, u32, SynTypeId, Arrow, Span);
+
+/// The connections of one run of a module body as the first instance resolved them, to be
+/// made again for every other instance of the module at the same depth without resolving
+/// a name: ends as offsets from the instance's first neuron.
+#[derive(Debug)]
+struct Template {
+    /// The first instance: its first neuron, one past its last, its prefix's length.
+    base: u32,
+    end: u32,
+    prefix_len: usize,
+    /// (pre offset, post offset, type, arrow, declaration) per connection, in order.
+    edges: Vec<TemplateEdge>,
 }
+
+/// Items resolved once every neuron exists: a run of a block's items whose connections
+/// and bindings are resolved in order (its other items are skipped), in an environment.
+/// One entry per run rather than per connection keeps this list small when a module of
+/// ten thousand connections is instantiated a thousand times.
+type Pending<'a> = (&'a [Item], u32);
 
 /// A name declared in the instance namespace.
 #[derive(Debug, Clone, Copy)]
@@ -137,16 +160,26 @@ pub(crate) struct Lowerer<'a> {
     syn_decls: HashMap<&'a str, &'a SynapseDecl>,
     modules: HashMap<&'a str, &'a ModuleDecl>,
     param_sets: HashMap<&'a str, Option<Rc<ParamSet>>>,
-    syn_ids: HashMap<&'a str, Option<SynTypeId>>,
+    syn_ids: FxHashMap<&'a str, Option<SynTypeId>>,
     /// Modules that cannot be expanded (recursive).
     bad_modules: HashSet<&'a str>,
     module_sizes: HashMap<&'a str, Size>,
     net: Network,
-    names: HashMap<String, Entity>,
+    names: FxHashMap<String, Entity>,
+    /// Where a path in a module body (by address) led the last time it was resolved: the
+    /// neuron's offset from its instance's first neuron. Checked against the neuron's name
+    /// before use, so a hint that does not fit costs one comparison and is never wrong.
+    hints: FxHashMap<usize, u32>,
+    /// Connection templates by (run address, run length, depth); `None`: the run has
+    /// something a template cannot repeat (a binding, an override, a diagnostic).
+    templates: FxHashMap<(usize, usize, u32), Option<Template>>,
+    /// Instance environments checked to have made the same neurons as the first instance
+    /// of their module (by relative name, in order).
+    same_as_first: FxHashMap<(u32, u32), bool>,
     decl_spans: HashMap<NeuronId, Span>,
     tune_by_span: HashMap<Span, TuneId>,
     envs: Vec<Env<'a>>,
-    pending: Vec<(Pending<'a>, u32)>,
+    pending: Vec<Pending<'a>>,
     sensor_kinds: HashMap<String, SensorKind>,
     /// Scratch space for flattened names.
     buf: String,
@@ -166,7 +199,7 @@ impl<'a> Lowerer<'a> {
             syn_decls: HashMap::new(),
             modules: HashMap::new(),
             param_sets: HashMap::new(),
-            syn_ids: HashMap::new(),
+            syn_ids: FxHashMap::default(),
             bad_modules: HashSet::new(),
             module_sizes: HashMap::new(),
             net: Network {
@@ -187,7 +220,10 @@ impl<'a> Lowerer<'a> {
                 tunables: Vec::new(),
                 had_errors: false,
             },
-            names: HashMap::new(),
+            names: FxHashMap::default(),
+            hints: FxHashMap::default(),
+            templates: FxHashMap::default(),
+            same_as_first: FxHashMap::default(),
             decl_spans: HashMap::new(),
             tune_by_span: HashMap::new(),
             envs: Vec::new(),
@@ -273,17 +309,15 @@ impl<'a> Lowerer<'a> {
             vars: Vec::new(),
             args: Rc::new(Vec::new()),
             depth: 0,
+            inst_base: None,
+            inst_end: None,
         });
         for &ast in asts {
             self.expand_block(&ast.items, env);
         }
         let pending = std::mem::take(&mut self.pending);
-        for (p, env) in pending {
-            match p {
-                Pending::Conn(c, span) => self.connect(c, span, env),
-                Pending::Sense(s, span) => self.sense(s, span, env),
-                Pending::Motor(m, span) => self.motor(m, span, env),
-            }
+        for (items, env) in pending {
+            self.resolve_run(items, env);
         }
         self.finish_tunables();
         Some(std::mem::replace(
@@ -303,6 +337,141 @@ impl<'a> Lowerer<'a> {
                 had_errors: false,
             },
         ))
+    }
+
+    /// Resolves one queued run: from its module's template when this instance made the
+    /// same neurons as the one the template was recorded in, else item by item (recording
+    /// a template in the first instance of a module).
+    fn resolve_run(&mut self, items: &'a [Item], env: u32) {
+        let e = &self.envs[env as usize];
+        let inst = match (e.inst_base, e.inst_end) {
+            (Some(base), Some(end)) => {
+                Some(((items.as_ptr() as usize, items.len(), e.depth), base, end))
+            }
+            _ => None,
+        };
+        let Some((key, base, end)) = inst else {
+            self.resolve_items(items, env, None);
+            return;
+        };
+        match self.templates.get(&key) {
+            Some(Some(t)) => {
+                let (tb, te, tp) = (t.base, t.end, t.prefix_len);
+                if self.same_instance(env, base, end, (tb, te, tp)) {
+                    self.apply_template(&key, base, env);
+                } else {
+                    self.resolve_items(items, env, None);
+                }
+            }
+            Some(None) => {
+                self.resolve_items(items, env, None);
+            }
+            None => {
+                let mut edges = Vec::new();
+                let ok = self.resolve_items(items, env, Some((base, end, &mut edges)));
+                let t = ok.then(|| Template {
+                    base,
+                    end,
+                    prefix_len: self.envs[env as usize].prefix.len(),
+                    edges,
+                });
+                self.templates.insert(key, t);
+            }
+        }
+    }
+
+    /// Resolves a run item by item. With `record`, also collects its connections as
+    /// offsets from the instance's first neuron, and says whether the whole run can be
+    /// repeated that way: plain connections only, each made without a diagnostic.
+    fn resolve_items(
+        &mut self,
+        items: &'a [Item],
+        env: u32,
+        mut record: Option<(u32, u32, &mut Vec<TemplateEdge>)>,
+    ) -> bool {
+        let mut ok = true;
+        for item in items {
+            let n_diags = self.diags.len();
+            let n_edges = self.net.graph.edge_count();
+            match &item.kind {
+                ItemKind::Connection(c) => self.connect(c, item.span, env),
+                ItemKind::Sense(s) => {
+                    ok = false;
+                    self.sense(s, item.span, env);
+                }
+                ItemKind::Motor(m) => {
+                    ok = false;
+                    self.motor(m, item.span, env);
+                }
+                _ => continue,
+            }
+            let Some((base, end, edges)) = record.as_mut() else {
+                continue;
+            };
+            if !ok {
+                continue;
+            }
+            let plain = matches!(&item.kind, ItemKind::Connection(c) if c.params.is_empty());
+            if !plain || self.diags.len() != n_diags || self.net.graph.edge_count() != n_edges + 1 {
+                ok = false;
+                continue;
+            }
+            let e = petgraph::graph::EdgeIndex::new(n_edges);
+            let Some((a, b)) = self.net.graph.edge_endpoints(e) else {
+                ok = false;
+                continue;
+            };
+            let (a, b) = (a.index() as u32, b.index() as u32);
+            if a < *base || a >= *end || b < *base || b >= *end {
+                ok = false;
+                continue;
+            }
+            let w = &self.net.graph[e];
+            edges.push((a - *base, b - *base, w.ty, w.arrow, w.decl));
+        }
+        ok
+    }
+
+    /// Whether the instance of `env` (neurons `base..end`) made, in order, neurons of the
+    /// same relative names as the first instance (`first`: its base, end, prefix length).
+    /// Then every name in the module body resolves to the same offset in both.
+    fn same_instance(&mut self, env: u32, base: u32, end: u32, first: (u32, u32, usize)) -> bool {
+        let (fb, fe, fp) = first;
+        if let Some(same) = self.same_as_first.get(&(env, fb)) {
+            return *same;
+        }
+        let prefix = &self.envs[env as usize].prefix;
+        let node = |i: u32| &self.net.graph[petgraph::graph::NodeIndex::new(i as usize)].name;
+        let same = end - base == fe - fb
+            && (0..end - base).all(|i| {
+                let (n, f) = (node(base + i), node(fb + i));
+                n.starts_with(prefix.as_str()) && f.get(fp..) == n.get(prefix.len()..)
+            });
+        self.same_as_first.insert((env, fb), same);
+        same
+    }
+
+    /// Makes the connections of a template in the instance whose first neuron is `base`.
+    fn apply_template(&mut self, key: &(usize, usize, u32), base: u32, env: u32) {
+        let Some(Some(t)) = self.templates.get(key) else {
+            return;
+        };
+        let ctx = self.envs[env as usize].ctx;
+        let ovr_start = self.net.overrides.len() as u32;
+        for &(a, b, ty, arrow, decl) in &t.edges {
+            self.net.graph.add_edge(
+                petgraph::graph::NodeIndex::new((base + a) as usize),
+                petgraph::graph::NodeIndex::new((base + b) as usize),
+                SynapseData {
+                    ty,
+                    ovr_start,
+                    ovr_len: 0,
+                    arrow,
+                    decl,
+                    ctx,
+                },
+            );
+        }
     }
 
     fn file_name(&self, ast: &Ast) -> String {
@@ -1016,13 +1185,25 @@ impl<'a> Lowerer<'a> {
     // --------------------------------------------------------------------- expansion
 
     fn expand_block(&mut self, items: &'a [Item], env: u32) {
-        for item in items {
+        // Start of the current run of items to resolve later; a run ends where an item
+        // that may queue runs of its own (an instance, a loop) begins, so the queue keeps
+        // source order.
+        let mut run: Option<usize> = None;
+        for (i, item) in items.iter().enumerate() {
+            match &item.kind {
+                ItemKind::Connection(_) | ItemKind::Sense(_) | ItemKind::Motor(_) => {
+                    run.get_or_insert(i);
+                }
+                ItemKind::Instance(_) | ItemKind::For(_) => {
+                    if let Some(s) = run.take() {
+                        self.pending.push((&items[s..i], env));
+                    }
+                }
+                _ => {}
+            }
             match &item.kind {
                 ItemKind::Neuron(d) => self.declare_neuron(d, item.span, env),
                 ItemKind::Instance(d) => self.instantiate(d, item.span, env),
-                ItemKind::Connection(c) => self.pending.push((Pending::Conn(c, item.span), env)),
-                ItemKind::Sense(s) => self.pending.push((Pending::Sense(s, item.span), env)),
-                ItemKind::Motor(m) => self.pending.push((Pending::Motor(m, item.span), env)),
                 ItemKind::For(f) => {
                     let Some(set) = self.sets.get(f.set.name.as_str()).copied() else {
                         self.unknown_set(&f.set);
@@ -1047,13 +1228,19 @@ impl<'a> Lowerer<'a> {
                             vars,
                             args: parent.args,
                             depth: parent.depth,
+                            inst_base: parent.inst_base,
+                            inst_end: None,
                         });
                         self.expand_block(&f.body.items, child);
                     }
                 }
-                // Declarations were collected before expansion.
+                // Declarations were collected before expansion; connections and bindings
+                // are queued by runs.
                 _ => {}
             }
+        }
+        if let Some(s) = run {
+            self.pending.push((&items[s..], env));
         }
     }
 
@@ -1429,8 +1616,11 @@ impl<'a> Lowerer<'a> {
             vars: Vec::new(),
             args: Rc::new(args),
             depth,
+            inst_base: Some(self.net.graph.node_count() as u32),
+            inst_end: None,
         });
         self.expand_block(&m.body.items, child);
+        self.envs[child as usize].inst_end = Some(self.net.graph.node_count() as u32);
     }
 
     // ---------------------------------------------------------- connections, bindings
@@ -1469,12 +1659,37 @@ impl<'a> Lowerer<'a> {
         // The common case (a declared neuron) allocates nothing: one reused buffer.
         let mut buf = std::mem::take(&mut self.buf);
         let ok = self.flatten_into(path, env, true, &mut buf);
+        // In a module body, a path without loop variables names the same neuron relative
+        // to every instance: try where it led last time before hashing the whole name.
+        let hint = match self.envs[env as usize].inst_base {
+            Some(base) if ok && !path_uses_vars(path) => Some((base, path as *const Path as usize)),
+            _ => None,
+        };
+        if let Some((base, key)) = hint {
+            if let Some(off) = self.hints.get(&key) {
+                let id = base.wrapping_add(*off);
+                let hit = self
+                    .net
+                    .graph
+                    .node_weight(petgraph::graph::NodeIndex::new(id as usize))
+                    .is_some_and(|n| n.name == buf);
+                if hit {
+                    self.buf = buf;
+                    return Some(NeuronId(id));
+                }
+            }
+        }
         let found = if ok {
             self.names.get(buf.as_str()).copied()
         } else {
             None
         };
         if let Some(Entity::Neuron(id)) = found {
+            if let Some((base, key)) = hint {
+                if let Some(off) = id.0.checked_sub(base) {
+                    self.hints.insert(key, off);
+                }
+            }
             self.buf = buf;
             return Some(id);
         }
@@ -1801,6 +2016,16 @@ impl<'a> Lowerer<'a> {
             ctx,
         });
     }
+}
+
+/// Whether an index of `path` is a loop variable (`x[s]`, `x[other(s)]`), so that the
+/// name it flattens to depends on the iteration.
+fn path_uses_vars(path: &Path) -> bool {
+    path.segments.iter().any(|seg| {
+        seg.index
+            .as_ref()
+            .is_some_and(|ix| !matches!(ix.kind, IndexKind::Literal(_)))
+    })
 }
 
 /// The type a module parameter's signature asks for.
