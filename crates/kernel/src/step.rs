@@ -2,7 +2,7 @@
 //! phases below follow it.
 
 use crate::csr;
-use crate::fastexp::exp_neg;
+use crate::fastexp::{self, exp_neg};
 use crate::kernel::Kernel;
 use crate::models::gap;
 use crate::spec::NeuronId;
@@ -292,10 +292,11 @@ fn membrane_plain(k: &mut Kernel) -> Option<(u32, f64)> {
 /// Neurons per block of the plain membrane pass.
 const BLOCK: usize = 8;
 
-/// Whether a potential is a divergence (NaN or beyond ±1 V).
+/// Whether a potential is a divergence (NaN or beyond ±1 V): one comparison, false for NaN.
 #[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 fn bad(v: f64) -> bool {
-    v.is_nan() | (v.abs() > 1.0)
+    !(v.abs() <= 1.0)
 }
 
 /// The lower-index of two divergences.
@@ -396,11 +397,40 @@ fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool>(
                 blk(d_leak),
                 blk(dt_over_c),
             );
-            let gb = if LEAK_ONLY { [0.0; BLOCK] } else { blk(g_tot) };
-            for j in 0..BLOCK {
-                let v1 = integrate::<LEAK_ONLY>(vb[j], jb[j], gb[j], gl[j], ig[j], dl[j], dc[j]);
-                vb[j] = v1;
-                hit |= (v1 >= th[j]) | bad(v1);
+            if LEAK_ONLY {
+                for j in 0..BLOCK {
+                    let v_inf = jb[j] * ig[j];
+                    let v1 = v_inf + (vb[j] - v_inf) * dl[j];
+                    vb[j] = v1;
+                    hit |= (v1 >= th[j]) | bad(v1);
+                }
+            } else {
+                // exp in three stages over the block: the arithmetic stages vectorise, the
+                // table loads between them do not need to.
+                let gb = blk(g_tot);
+                let mut kk = [0i64; BLOCK];
+                let mut rr = [0.0f64; BLOCK];
+                for j in 0..BLOCK {
+                    (kk[j], rr[j]) = fastexp::reduce(-gb[j] * dc[j]);
+                }
+                let mut tj = [0.0f64; BLOCK];
+                for j in 0..BLOCK {
+                    tj[j] = fastexp::table(kk[j]);
+                }
+                for j in 0..BLOCK {
+                    // Where only the leak conducts, d is d_leak already (same argument), and
+                    // 1/G is a constant.
+                    let d = fastexp::finish(kk[j], rr[j], tj[j]);
+                    let gt = gb[j];
+                    let v_inf = if gt == gl[j] {
+                        jb[j] * ig[j]
+                    } else {
+                        jb[j] / gt
+                    };
+                    let v1 = v_inf + (vb[j] - v_inf) * d;
+                    vb[j] = v1;
+                    hit |= (v1 >= th[j]) | bad(v1);
+                }
             }
         }
         if hit {
