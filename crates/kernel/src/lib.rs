@@ -56,8 +56,9 @@
 //! 4. Detection: spiking, not refractory and `v ≥ θ` → spike: the counter is set to
 //!    `round(t_ref/dt)`, v ← `v_reset` (reset mode), the reported potential is `v_peak`. A
 //!    potential that is NaN or beyond ±1 V is reported as [`Divergence`].
-//!    In the same pass each pool decays, `g ← g e^(−dt/τ)`, and takes the increments that
-//!    arrive at the end of this step from the ring.
+//!    In the same pass each pool decays, `g ← g e^(−dt/τ)`; then the pools take the
+//!    increments that arrive at the end of this step from the ring, added one by one in the
+//!    order they were sent.
 //! 5. This step's spikes are delivered in neuron order, each row in spec order: delay 0
 //!    straight into the pools, delay d into the ring slot consumed d steps later. STP factors
 //!    are recovered and updated here.

@@ -2,25 +2,24 @@
 //!
 //! `slots` slots (the largest delay in steps), each a compact list of `(pool, increment)`
 //! events in the order they were sent. An increment with delay `d ≥ 1` sent during step `s`
-//! goes into slot `(cur + d) mod slots`; at the start of step `s + d`, [`Rings::consume`] adds
-//! that slot's events, in order, into `arrive` (a dense vector over the pools, zero between
-//! steps), from which the pools take them after their decay; the slot is then empty. Delay 0
-//! goes straight into the pools (the step's slot is already consumed when spikes are
-//! delivered). `slots` = the largest delay, so each slot is reused exactly when it has been
-//! emptied.
+//! goes into slot `(cur + d) mod slots`; in step `s + d`, after the pools have decayed,
+//! [`Rings::consume_into`] adds that slot's events, in order, into the pools, and the slot is
+//! empty again. Delay 0 goes straight into the pools (the step's slot is already consumed
+//! when spikes are delivered). `slots` = the largest delay, so each slot is reused exactly
+//! when it has been emptied.
 //!
 //! Sending an event is a sequential append, instead of a read–modify–write at a random place
-//! of a `slots × pools` array; only the consuming step touches the (cache-resident) `arrive`
-//! vector at random.
+//! of a `slots × pools` array; only the consuming step touches the pools (which the step has
+//! just streamed through, so they are in cache) at random.
 //!
 //! Capacity: a slot can never hold more events than there are delayed synapses (each one
 //! sends at most once per arrival step). When that bound is small, each list is given it and
 //! can never fill. Otherwise a list holds `max(pools / 2, bound · 50 Hz · dt)` events (enough
 //! for every neuron firing at 50 Hz on average) and the events beyond that go into a dense
 //! overflow ring of `slots × pools` increments, allocated with the kernel, so that no step
-//! ever allocates. A slot that overflowed adds its dense part into `arrive` first, then its
-//! list; which events overflow depends only on the spec and the spike history, so the
-//! summation order, and the result, are still reproducible bit for bit.
+//! ever allocates. A slot that overflowed adds its dense part first, then its list; which
+//! events overflow depends only on the spec and the spike history, so the summation order,
+//! and the result, are still reproducible bit for bit.
 
 #[derive(Clone, Debug)]
 pub(crate) struct Rings {
@@ -41,9 +40,6 @@ pub(crate) struct Rings {
     overflow: Vec<f64>,
     /// Whether each slot has increments in `overflow`.
     spilled: Vec<bool>,
-    /// The increments arriving at the end of the current step, per pool (`width`; all zero
-    /// when there are no delays, so that the step needs no separate path for that case).
-    pub(crate) arrive: Vec<f64>,
 }
 
 impl Rings {
@@ -71,7 +67,6 @@ impl Rings {
             weight: vec![0.0; max_delay * cap],
             overflow,
             spilled: vec![false; max_delay],
-            arrive: vec![0.0; width],
         }
     }
 
@@ -108,20 +103,20 @@ impl Rings {
         }
     }
 
-    /// Moves the current slot's increments into `arrive` (which must be all zero) and empties
-    /// the slot.
+    /// Adds the current slot's increments into `pool` (in the order they were sent, after
+    /// the slot's overflow increments if it has any) and empties the slot.
     #[inline]
-    pub(crate) fn consume(&mut self) {
+    pub(crate) fn consume_into(&mut self, pool: &mut [f64]) {
         if self.slots == 0 {
             return;
         }
         let s = self.cur;
         let width = self.width;
-        let arrive = &mut self.arrive[..width];
+        let pool = &mut pool[..width];
         if self.spilled[s] {
             let o = &mut self.overflow[s * width..(s + 1) * width];
-            for (a, o) in arrive.iter_mut().zip(o.iter_mut()) {
-                *a += std::mem::take(o);
+            for (p, o) in pool.iter_mut().zip(o.iter_mut()) {
+                *p += std::mem::take(o);
             }
             self.spilled[s] = false;
         }
@@ -129,7 +124,7 @@ impl Rings {
         let base = s * self.cap;
         let (t, w) = (&self.target[base..base + l], &self.weight[base..base + l]);
         for (&t, &w) in t.iter().zip(w) {
-            arrive[t as usize] += w;
+            pool[t as usize] += w;
         }
         self.len[s] = 0;
     }
@@ -147,7 +142,6 @@ impl Rings {
         self.len.fill(0);
         self.overflow.fill(0.0);
         self.spilled.fill(false);
-        self.arrive.fill(0.0);
         self.cur = 0;
     }
 
@@ -159,7 +153,6 @@ impl Rings {
             + b(self.weight.as_slice())
             + b(self.overflow.as_slice())
             + b(self.spilled.as_slice())
-            + b(self.arrive.as_slice())
     }
 }
 
@@ -201,11 +194,10 @@ impl Sender<'_> {
 mod tests {
     use super::Rings;
 
-    /// Consumes the current slot and returns `arrive`, zeroing it (as the step does).
+    /// Consumes the current slot into zero pools and returns them.
     fn take(r: &mut Rings) -> Vec<f64> {
-        r.consume();
-        let a = r.arrive.clone();
-        r.arrive.fill(0.0);
+        let mut a = vec![0.0; r.width];
+        r.consume_into(&mut a);
         a
     }
 

@@ -34,15 +34,15 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
         k.ca.contribute(dt, &k.v, &mut k.ex_g, &mut k.ex_j);
     }
 
-    // 2.–4. Totals per neuron, with the pools' decay and this step's arrivals; then the
-    // membrane update, accommodation, detection and reset.
-    k.rings.consume();
-    totals(k);
+    // 2.–4. Totals per neuron, with the pools' decay; the membrane update, accommodation,
+    // detection and reset; then the pools take this step's arrivals from the ring.
     let diverged = if k.plain_mode {
         membrane_plain(k)
     } else {
+        totals(k);
         membrane_general(k)
     };
+    k.rings.consume_into(&mut k.pool);
 
     // 5. Deliver this step's spikes: increments into the pools (delay 0) or the rings.
     let step_index = k.steps;
@@ -158,13 +158,35 @@ fn touch_rows(off: &[usize], syn: &[u64], spikes: &[NeuronId]) {
     std::hint::black_box(acc);
 }
 
-/// G and J of every neuron into `g_tot`/`j_tot` (G only where some conductance can reach a
-/// neuron besides its leak), summed in a fixed order: leak, sparse contributions, then the
-/// classes in order. Each pool then decays and takes its arrivals (`rings.arrive`, zeroed).
+/// What a synapse class adds to G and J, by kind (see [`Classes`](crate::kernel::Classes)).
+#[derive(Clone, Copy)]
+enum ClassKind {
+    /// Current class without voltage dependence: J += g.
+    Current,
+    /// Conductance class without voltage dependence: G += g, J += g e_syn.
+    Conductance,
+    /// With voltage dependence: g_eff = g (1 + max_rel clamp(...)), G += g_eff cg,
+    /// J += g_eff cj.
+    VoltDep,
+}
+
+#[inline(always)]
+fn class_kind(cls: &crate::kernel::Classes, c: usize) -> ClassKind {
+    if cls.vd_max[c] != 0.0 {
+        ClassKind::VoltDep
+    } else if cls.cg[c] == 0.0 {
+        ClassKind::Current
+    } else {
+        ClassKind::Conductance
+    }
+}
+
+/// G and J of every neuron into `g_tot`/`j_tot` (general mode), summed in a fixed order:
+/// leak, sparse contributions, then the classes in order; each pool then decays.
 ///
 /// One pass per class over contiguous slices, specialised on the class: no voltage
 /// dependence → no per-neuron factor (it would be exactly 1); current class → no G term (it
-/// would add exactly 0). Same results as the general formula, bit for bit.
+/// would add exactly 0).
 fn totals(k: &mut Kernel) {
     let n = k.n;
     let leak_only = k.leak_only;
@@ -172,50 +194,10 @@ fn totals(k: &mut Kernel) {
     let j_tot = &mut k.j_tot[..n];
     let j_base = &k.j_base[..n];
     let g_leak = &k.p.g_leak[..n];
-    let cls = &k.cls;
-    let nk = cls.decay.len();
-    // The first class, without voltage dependence and where no sparse contribution exists
-    // (ex_g = ex_j = 0), starts the totals itself instead of adding to a copy of the base.
-    let fused = k.extra.is_empty() && nk > 0 && cls.vd_max[0] == 0.0;
-    if fused {
-        let pool = &mut k.pool[..n];
-        let arrive = &mut k.rings.arrive[..n];
-        let (decay, cj) = (cls.decay[0], cls.cj[0]);
-        if cls.cg[0] == 0.0 {
-            for (((p, a), j), &b) in pool
-                .iter_mut()
-                .zip(arrive.iter_mut())
-                .zip(j_tot.iter_mut())
-                .zip(j_base)
-            {
-                let g = *p;
-                *j = b + g;
-                *p = g * decay + std::mem::take(a);
-            }
-            if !leak_only {
-                g_tot.copy_from_slice(g_leak);
-            }
-        } else {
-            for (((((p, a), j), &b), g_t), &l) in pool
-                .iter_mut()
-                .zip(arrive.iter_mut())
-                .zip(j_tot.iter_mut())
-                .zip(j_base)
-                .zip(g_tot.iter_mut())
-                .zip(g_leak)
-            {
-                let g = *p;
-                *g_t = l + g;
-                *j = b + g * cj;
-                *p = g * decay + std::mem::take(a);
-            }
-        }
-    } else if k.extra.is_empty() {
+    if k.extra.is_empty() {
         // ex_g = ex_j = 0 everywhere: adding them would change nothing.
         j_tot.copy_from_slice(j_base);
-        if !leak_only {
-            g_tot.copy_from_slice(g_leak);
-        }
+        g_tot.copy_from_slice(g_leak);
     } else {
         for ((j, &b), &e) in j_tot.iter_mut().zip(j_base).zip(&k.ex_j[..n]) {
             *j = b + e;
@@ -224,75 +206,53 @@ fn totals(k: &mut Kernel) {
             *g = l + e;
         }
     }
+    let cls = &k.cls;
     let v = &k.v[..n];
-    for c in usize::from(fused)..nk {
+    for c in 0..cls.decay.len() {
         let pool = &mut k.pool[c * n..(c + 1) * n];
-        let arrive = &mut k.rings.arrive[c * n..(c + 1) * n];
         let (decay, cg, cj) = (cls.decay[c], cls.cg[c], cls.cj[c]);
         let (vd_max, vd_th, vd_inv) = (cls.vd_max[c], cls.vd_th[c], cls.vd_inv[c]);
-        if vd_max != 0.0 {
-            for ((((p, a), j), g_t), &v0) in pool
-                .iter_mut()
-                .zip(arrive.iter_mut())
-                .zip(j_tot.iter_mut())
-                .zip(g_tot.iter_mut())
-                .zip(v)
-            {
-                let g = *p;
-                let f = 1.0 + vd_max * ((v0 - vd_th) * vd_inv).clamp(0.0, 1.0);
-                let ge = g * f;
-                if !leak_only {
-                    *g_t += ge * cg;
+        match class_kind(cls, c) {
+            ClassKind::VoltDep => {
+                for (((p, j), g_t), &v0) in pool
+                    .iter_mut()
+                    .zip(j_tot.iter_mut())
+                    .zip(g_tot.iter_mut())
+                    .zip(v)
+                {
+                    let g = *p;
+                    let f = 1.0 + vd_max * ((v0 - vd_th) * vd_inv).clamp(0.0, 1.0);
+                    let ge = g * f;
+                    if !leak_only {
+                        *g_t += ge * cg;
+                    }
+                    *j += ge * cj;
+                    *p = g * decay;
                 }
-                *j += ge * cj;
-                *p = g * decay + std::mem::take(a);
             }
-        } else if cg == 0.0 {
-            // Current class: J += g.
-            for ((p, a), j) in pool.iter_mut().zip(arrive.iter_mut()).zip(j_tot.iter_mut()) {
-                let g = *p;
-                *j += g;
-                *p = g * decay + std::mem::take(a);
+            ClassKind::Current => {
+                for (p, j) in pool.iter_mut().zip(j_tot.iter_mut()) {
+                    let g = *p;
+                    *j += g;
+                    *p = g * decay;
+                }
             }
-        } else {
-            // Conductance class: G += g, J += g e_syn.
-            for (((p, a), j), g_t) in pool
-                .iter_mut()
-                .zip(arrive.iter_mut())
-                .zip(j_tot.iter_mut())
-                .zip(g_tot.iter_mut())
-            {
-                let g = *p;
-                *g_t += g;
-                *j += g * cj;
-                *p = g * decay + std::mem::take(a);
+            ClassKind::Conductance => {
+                for ((p, j), g_t) in pool.iter_mut().zip(j_tot.iter_mut()).zip(g_tot.iter_mut()) {
+                    let g = *p;
+                    *g_t += g;
+                    *j += g * cj;
+                    *p = g * decay;
+                }
             }
         }
-    }
-}
-
-/// The membrane pass when no neuron has noise or accommodation (no random numbers, no
-/// threshold dynamics), specialised on whether only the leak conducts and on whether every
-/// neuron spikes and resets (then the flags are not read).
-///
-/// Blocks of [`BLOCK`] neurons are integrated without a branch, as if none were refractory;
-/// only a block where some potential reaches threshold or leaves ±1 V takes the per-neuron
-/// path (refractoriness, reset, spike, divergence). The refractory neurons with reset, listed
-/// in `refractory`, then get `v_reset`. The results are those of the one-neuron-at-a-time
-/// order of events in the crate docs, bit for bit.
-fn membrane_plain(k: &mut Kernel) -> Option<(u32, f64)> {
-    match (k.leak_only, k.uniform_lif) {
-        (true, true) => membrane_blocks::<true, true>(k),
-        (true, false) => membrane_blocks::<true, false>(k),
-        (false, true) => membrane_blocks::<false, true>(k),
-        (false, false) => membrane_blocks::<false, false>(k),
     }
 }
 
 /// Neurons per block of the plain membrane pass.
 const BLOCK: usize = 8;
 
-/// Whether a potential is a divergence (NaN or beyond ±1 V): one comparison, false for NaN.
+/// Whether a potential is a divergence (NaN or beyond ±1 V): one comparison, true for NaN.
 #[inline(always)]
 #[allow(clippy::neg_cmp_op_on_partial_ord)]
 fn bad(v: f64) -> bool {
@@ -309,157 +269,93 @@ fn first(a: Option<(u32, f64)>, b: Option<(u32, f64)>) -> Option<(u32, f64)> {
     }
 }
 
+/// Everything the plain membrane pass reads and writes, as slices of length n.
+struct Plain<'a> {
+    n: usize,
+    t: u64,
+    v: &'a mut [f64],
+    until: &'a mut [u64],
+    pool: &'a mut [f64],
+    theta: &'a [f64],
+    j_base: &'a [f64],
+    /// Sparse contributions (empty when there are none: they would add exactly 0).
+    ex_g: &'a [f64],
+    ex_j: &'a [f64],
+    g_leak: &'a [f64],
+    inv_g_leak: &'a [f64],
+    d_leak: &'a [f64],
+    dt_over_c: &'a [f64],
+    v_reset: &'a [f64],
+    v_peak: &'a [f64],
+    flags: &'a [u8],
+    ref_steps: &'a [u32],
+    cls: &'a crate::kernel::Classes,
+    spikes: &'a mut Vec<NeuronId>,
+    spike_v: &'a mut Vec<f64>,
+    diverged: Option<(u32, f64)>,
+}
+
+/// The membrane pass when no neuron has noise or accommodation (no random numbers, no
+/// threshold dynamics), with the totals and the pools' decay in the same pass; specialised
+/// on whether only the leak conducts and on whether every neuron spikes and resets (then the
+/// flags are not read).
+///
+/// Blocks of [`BLOCK`] neurons are integrated without a branch, as if none were refractory;
+/// only a neuron whose potential reaches threshold or leaves ±1 V takes the per-neuron path
+/// (refractoriness, reset, spike, divergence). The refractory neurons with reset, listed in
+/// `refractory`, then get `v_reset`. The results are those of the one-neuron-at-a-time order
+/// of events in the crate docs (and of [`membrane_general`]), bit for bit.
+fn membrane_plain(k: &mut Kernel) -> Option<(u32, f64)> {
+    match (k.leak_only, k.uniform_lif) {
+        (true, true) => membrane_blocks::<true, true>(k),
+        (true, false) => membrane_blocks::<true, false>(k),
+        (false, true) => membrane_blocks::<false, true>(k),
+        (false, false) => membrane_blocks::<false, false>(k),
+    }
+}
+
 #[inline(always)]
 fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool>(
     k: &mut Kernel,
 ) -> Option<(u32, f64)> {
     let n = k.n;
-    let t = k.steps;
     let p = &k.p;
-    let (v, until) = (&mut k.v[..n], &mut k.ref_until[..n]);
-    let (theta, j_tot) = (&k.theta[..n], &k.j_tot[..n]);
-    let g_tot = if LEAK_ONLY { &[][..] } else { &k.g_tot[..n] };
-    let (g_leak, inv_g_leak, d_leak, dt_over_c, v_reset, flags) = (
-        &p.g_leak[..n],
-        &p.inv_g_leak[..n],
-        &p.d_leak[..n],
-        &p.dt_over_c[..n],
-        &p.v_reset[..n],
-        &p.flags[..n],
-    );
-    let (ref_steps, v_peak) = (&p.ref_steps[..n], &p.v_peak[..n]);
-    let (spikes, spike_v) = (&mut k.spikes, &mut k.spike_v);
-    let mut diverged = None;
-
-    // The exact update for G and J held over the step: v → v∞ with time constant C/G; where
-    // only the leak conducts, the decay factor and 1/G are constants.
-    #[inline(always)]
-    fn integrate<const LEAK_ONLY: bool>(
-        v0: f64,
-        jt: f64,
-        gt: f64,
-        gl: f64,
-        ig: f64,
-        dl: f64,
-        dc: f64,
-    ) -> f64 {
-        let (d, v_inf) = if LEAK_ONLY {
-            (dl, jt * ig)
-        } else {
-            let leak = gt == gl;
-            let e = exp_neg(-gt * dc);
-            (
-                if leak { dl } else { e },
-                if leak { jt * ig } else { jt / gt },
-            )
-        };
-        v_inf + (v0 - v_inf) * d
-    }
-
-    // The per-neuron path for neuron i, whose branch-free update left v1 in v[i].
-    let mut careful = |i: usize, v: &mut [f64], until: &mut [u64]| {
-        let refractory = t < until[i];
-        let (reset, spiking) = if UNIFORM {
-            (true, true)
-        } else {
-            (flags[i] & F_RESET != 0, flags[i] & F_SPIKING != 0)
-        };
-        let v1 = if refractory && reset {
-            v_reset[i]
-        } else {
-            v[i]
-        };
-        if bad(v1) && diverged.is_none() {
-            diverged = Some((i as u32, v1));
-        }
-        if spiking && !refractory && v1 >= theta[i] {
-            spikes.push(NeuronId(i as u32));
-            spike_v.push(if reset { v_reset[i] } else { v1 });
-            until[i] = t + 1 + ref_steps[i] as u64;
-            v[i] = v_peak[i];
-        } else {
-            v[i] = v1;
-        }
+    let extra = !k.extra.is_empty();
+    let mut s = Plain {
+        n,
+        t: k.steps,
+        v: &mut k.v[..n],
+        until: &mut k.ref_until[..n],
+        pool: &mut k.pool[..],
+        theta: &k.theta[..n],
+        j_base: &k.j_base[..n],
+        ex_g: if extra { &k.ex_g[..n] } else { &[] },
+        ex_j: if extra { &k.ex_j[..n] } else { &[] },
+        g_leak: &p.g_leak[..n],
+        inv_g_leak: &p.inv_g_leak[..n],
+        d_leak: &p.d_leak[..n],
+        dt_over_c: &p.dt_over_c[..n],
+        v_reset: &p.v_reset[..n],
+        v_peak: &p.v_peak[..n],
+        flags: &p.flags[..n],
+        ref_steps: &p.ref_steps[..n],
+        cls: &k.cls,
+        spikes: &mut k.spikes,
+        spike_v: &mut k.spike_v,
+        diverged: None,
     };
-
     let full = n / BLOCK * BLOCK;
     for base in (0..full).step_by(BLOCK) {
-        let r = base..base + BLOCK;
-        let mut hit = false;
-        {
-            let vb: &mut [f64; BLOCK] = (&mut v[r.clone()]).try_into().expect("block");
-            let blk = |a: &[f64]| -> [f64; BLOCK] { a[r.clone()].try_into().expect("block") };
-            let (jb, th, gl, ig, dl, dc) = (
-                blk(j_tot),
-                blk(theta),
-                blk(g_leak),
-                blk(inv_g_leak),
-                blk(d_leak),
-                blk(dt_over_c),
-            );
-            if LEAK_ONLY {
-                for j in 0..BLOCK {
-                    let v_inf = jb[j] * ig[j];
-                    let v1 = v_inf + (vb[j] - v_inf) * dl[j];
-                    vb[j] = v1;
-                    hit |= (v1 >= th[j]) | bad(v1);
-                }
-            } else {
-                // exp in three stages over the block: the arithmetic stages vectorise, the
-                // table loads between them do not need to.
-                let gb = blk(g_tot);
-                let mut kk = [0i64; BLOCK];
-                let mut rr = [0.0f64; BLOCK];
-                for j in 0..BLOCK {
-                    (kk[j], rr[j]) = fastexp::reduce(-gb[j] * dc[j]);
-                }
-                let mut tj = [0.0f64; BLOCK];
-                for j in 0..BLOCK {
-                    tj[j] = fastexp::table(kk[j]);
-                }
-                for j in 0..BLOCK {
-                    // Where only the leak conducts, d is d_leak already (same argument), and
-                    // 1/G is a constant.
-                    let d = fastexp::finish(kk[j], rr[j], tj[j]);
-                    let gt = gb[j];
-                    let v_inf = if gt == gl[j] {
-                        jb[j] * ig[j]
-                    } else {
-                        jb[j] / gt
-                    };
-                    let v1 = v_inf + (vb[j] - v_inf) * d;
-                    vb[j] = v1;
-                    hit |= (v1 >= th[j]) | bad(v1);
-                }
-            }
-        }
-        if hit {
-            for i in r {
-                if (v[i] >= theta[i]) | bad(v[i]) {
-                    careful(i, v, until);
-                }
-            }
-        }
+        block::<BLOCK, LEAK_ONLY, UNIFORM>(&mut s, base);
     }
-    for i in full..n {
-        let gt = if LEAK_ONLY { 0.0 } else { g_tot[i] };
-        let v1 = integrate::<LEAK_ONLY>(
-            v[i],
-            j_tot[i],
-            gt,
-            g_leak[i],
-            inv_g_leak[i],
-            d_leak[i],
-            dt_over_c[i],
-        );
-        v[i] = v1;
-        if (v1 >= theta[i]) | bad(v1) {
-            careful(i, v, until);
-        }
+    for base in full..n {
+        block::<1, LEAK_ONLY, UNIFORM>(&mut s, base);
     }
 
     // Refractory neurons with reset are held at v_reset; those still refractory in the next
     // step stay listed, and this step's spikes with a refractory period join them.
+    let (t, v, until, v_reset, flags, ref_steps) =
+        (s.t, s.v, s.until, s.v_reset, s.flags, s.ref_steps);
     let refr = &mut k.refractory;
     let mut held = None;
     for &i in refr.iter() {
@@ -470,12 +366,150 @@ fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool>(
         }
     }
     refr.retain(|&i| until[i as usize] > t + 1);
-    for &NeuronId(i) in spikes.iter() {
+    for &NeuronId(i) in s.spikes.iter() {
         if ref_steps[i as usize] > 0 && (UNIFORM || flags[i as usize] & F_RESET != 0) {
             refr.push(i);
         }
     }
-    first(diverged, held)
+    first(s.diverged, held)
+}
+
+/// Neurons `base..base + L` of the plain pass: totals (leak, sparse contributions, classes
+/// in order), pool decay, the exact membrane update, and the per-neuron path where needed.
+#[inline(always)]
+fn block<const L: usize, const LEAK_ONLY: bool, const UNIFORM: bool>(
+    s: &mut Plain<'_>,
+    base: usize,
+) {
+    let n = s.n;
+    let r = base..base + L;
+    let arr = |a: &[f64]| -> [f64; L] { a[r.clone()].try_into().expect("block") };
+    let mut hit = false;
+    {
+        let vb: &mut [f64; L] = (&mut s.v[r.clone()]).try_into().expect("block");
+        let mut jt = arr(s.j_base);
+        let mut gt = if LEAK_ONLY { [0.0; L] } else { arr(s.g_leak) };
+        if !s.ex_j.is_empty() {
+            let (eg, ej) = (arr(s.ex_g), arr(s.ex_j));
+            for j in 0..L {
+                jt[j] += ej[j];
+                if !LEAK_ONLY {
+                    gt[j] += eg[j];
+                }
+            }
+        }
+        let cls = s.cls;
+        for c in 0..cls.decay.len() {
+            let pc: &mut [f64; L] = (&mut s.pool[c * n + base..c * n + base + L])
+                .try_into()
+                .expect("block");
+            let (decay, cj) = (cls.decay[c], cls.cj[c]);
+            match class_kind(cls, c) {
+                ClassKind::Current => {
+                    for j in 0..L {
+                        let g = pc[j];
+                        jt[j] += g;
+                        pc[j] = g * decay;
+                    }
+                }
+                ClassKind::Conductance => {
+                    for j in 0..L {
+                        let g = pc[j];
+                        gt[j] += g;
+                        jt[j] += g * cj;
+                        pc[j] = g * decay;
+                    }
+                }
+                ClassKind::VoltDep => {
+                    let (vd_max, vd_th, vd_inv, cg) =
+                        (cls.vd_max[c], cls.vd_th[c], cls.vd_inv[c], cls.cg[c]);
+                    for j in 0..L {
+                        let g = pc[j];
+                        let f = 1.0 + vd_max * ((vb[j] - vd_th) * vd_inv).clamp(0.0, 1.0);
+                        let ge = g * f;
+                        if !LEAK_ONLY {
+                            gt[j] += ge * cg;
+                        }
+                        jt[j] += ge * cj;
+                        pc[j] = g * decay;
+                    }
+                }
+            }
+        }
+        let (th, ig) = (arr(s.theta), arr(s.inv_g_leak));
+        if LEAK_ONLY {
+            let dl = arr(s.d_leak);
+            for j in 0..L {
+                let v_inf = jt[j] * ig[j];
+                let v1 = v_inf + (vb[j] - v_inf) * dl[j];
+                vb[j] = v1;
+                hit |= (v1 >= th[j]) | bad(v1);
+            }
+        } else {
+            // Exact for G and J held over the step: v → v∞ with time constant C/G. exp in
+            // three stages over the block: the arithmetic stages vectorise, the table loads
+            // between them need not.
+            let (gl, dc) = (arr(s.g_leak), arr(s.dt_over_c));
+            let mut kk = [0i64; L];
+            let mut rr = [0.0f64; L];
+            for j in 0..L {
+                (kk[j], rr[j]) = fastexp::reduce(-gt[j] * dc[j]);
+            }
+            let mut tj = [0.0f64; L];
+            for j in 0..L {
+                tj[j] = fastexp::table(kk[j]);
+            }
+            for j in 0..L {
+                // Where only the leak conducts, d is d_leak already (the same argument), and
+                // 1/G is a constant.
+                let d = fastexp::finish(kk[j], rr[j], tj[j]);
+                let v_inf = if gt[j] == gl[j] {
+                    jt[j] * ig[j]
+                } else {
+                    jt[j] / gt[j]
+                };
+                let v1 = v_inf + (vb[j] - v_inf) * d;
+                vb[j] = v1;
+                hit |= (v1 >= th[j]) | bad(v1);
+            }
+        }
+    }
+    if hit {
+        for i in r {
+            if (s.v[i] >= s.theta[i]) | bad(s.v[i]) {
+                careful::<UNIFORM>(s, i);
+            }
+        }
+    }
+}
+
+/// The per-neuron path for neuron i, whose branch-free update left v1 in v[i]:
+/// refractoriness, reset, divergence, spike.
+#[inline(never)]
+fn careful<const UNIFORM: bool>(s: &mut Plain<'_>, i: usize) {
+    let t = s.t;
+    let refractory = t < s.until[i];
+    let (reset, spiking) = if UNIFORM {
+        (true, true)
+    } else {
+        (s.flags[i] & F_RESET != 0, s.flags[i] & F_SPIKING != 0)
+    };
+    let v1 = if refractory && reset {
+        s.v_reset[i]
+    } else {
+        s.v[i]
+    };
+    if bad(v1) && s.diverged.is_none() {
+        s.diverged = Some((i as u32, v1));
+    }
+    if spiking && !refractory && v1 >= s.theta[i] {
+        s.spikes.push(NeuronId(i as u32));
+        s.spike_v.push(if reset { s.v_reset[i] } else { v1 });
+        s.until[i] = t + 1 + s.ref_steps[i] as u64;
+        s.v[i] = s.v_peak[i];
+    } else {
+        s.v[i] = v1;
+    }
 }
 
 /// The membrane pass for networks with noise or accommodation: one neuron at a time, in index
