@@ -171,10 +171,19 @@ impl Kernel {
             .map(|s| s.delay_steps as usize)
             .max()
             .unwrap_or(0);
-        let delayed = spec.spiking.iter().filter(|s| s.delay_steps > 0).count();
-        // List capacity for every neuron firing at 50 Hz on average (see ring.rs).
-        let events_hint = (delayed as f64 * 50.0 * dt).ceil() as usize;
-        let rings = Rings::new(max_delay, nk * n, delayed, events_hint);
+        // Delayed synapses whose ring events are plain table words, and the others.
+        let delayed = |stp: bool| {
+            spec.spiking
+                .iter()
+                .filter(|s| s.delay_steps > 0 && has_stp[s.class.index()] == stp)
+                .count()
+        };
+        let (mut words, mut pairs) = (delayed(false), delayed(true));
+        if plain_csr.weights.is_empty() {
+            pairs += words;
+            words = 0;
+        }
+        let rings = Rings::new(max_delay, nk * n, words, pairs, dt);
 
         let ahp = AhpTable::new(spec);
         let ca = CaTable::new(spec);
@@ -453,7 +462,7 @@ mod tests {
         let spec = random_network_conductance(400, 40, 11);
         let mut a = Kernel::new(&spec).unwrap();
         let mut b = Kernel::new(&spec).unwrap();
-        assert!(a.rings.cap >= 400 / 2);
+        assert!(a.rings.word_capacity() >= 400 / 2);
         // Three events per slot: nearly every increment goes through the dense overflow.
         b.rings = Rings::with_capacity(a.rings.slots, a.rings.width, 3);
         let mut spikes = 0;

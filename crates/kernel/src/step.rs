@@ -42,13 +42,13 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
         totals(k);
         membrane_general(k)
     };
-    k.rings.consume_into(&mut k.pool);
+    k.rings.consume_into(&mut k.pool, &k.plain.weights);
 
     // 5. Deliver this step's spikes: increments into the pools (delay 0) or the rings.
     let step_index = k.steps;
-    let mut tx = k.rings.sender();
-    let pool = &mut k.pool[..];
     let pl = &k.plain;
+    let mut tx = k.rings.sender(&pl.weights);
+    let pool = &mut k.pool[..];
     let (p_off, p_syn, p_weights, p_weight) =
         (&pl.off[..], &pl.syn[..], &pl.weights[..], &pl.weight[..]);
     let st = &mut k.stp;
@@ -68,12 +68,11 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
             let row = p_off[pre]..p_off[pre + 1];
             if p_weight.is_empty() {
                 for &w in &p_syn[row] {
-                    let amp = p_weights[csr::weight_index(w)];
                     let d = csr::delay(w);
                     if d == 0 {
-                        pool[csr::target(w) as usize] += amp;
+                        pool[csr::target(w) as usize] += p_weights[csr::weight_index(w)];
                     } else {
-                        tx.push(csr::target(w), d, amp);
+                        tx.push_word(w, d);
                     }
                 }
             } else {
