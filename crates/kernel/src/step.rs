@@ -61,6 +61,7 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
         &mut st.x[..],
     );
     let last_spike = &mut k.last_spike[..];
+    let has_stp = !s_target.is_empty();
     for batch in k.spikes.chunks(TOUCH_BATCH) {
         touch_rows(p_off, p_syn, batch);
         for &NeuronId(pre) in batch {
@@ -84,6 +85,10 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
                         tx.push(csr::target(w), d, amp);
                     }
                 }
+            }
+            if !has_stp {
+                // `last_spike` only serves the plasticity recovery.
+                continue;
             }
             let row = s_off[pre]..s_off[pre + 1];
             if row.is_empty() {
