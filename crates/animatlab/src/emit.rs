@@ -380,6 +380,7 @@ fn is_keyword(s: &str) -> bool {
             | "electrical"
             | "depress"
             | "facilitate"
+            | "facilitate_add"
             | "linear"
             | "sigmoid"
             | "window"
@@ -606,8 +607,11 @@ fn synapse_params(
                 param("tau", quantity(s.decay, "ms")),
             ];
             if s.rel_facil != 1.0 {
+                // AnimatLab's rule is additive (`Gf ← Gf + G (RelFacil − 1)`):
+                // `facilitate_add` is exactly that; the language has no additive
+                // depression, so RelFacil < 1 becomes the multiplicative `depress`.
                 let kind = if s.rel_facil > 1.0 {
-                    StpKind::Facilitate
+                    StpKind::FacilitateAdd
                 } else {
                     StpKind::Depress
                 };
@@ -622,17 +626,19 @@ fn synapse_params(
                         Span::default(),
                     ),
                 ));
-                report.push(
-                    Disposition::Approximated,
-                    RItem::SynapseType,
-                    t.name.clone(),
-                    t.element.clone(),
-                    format!(
-                        "facilitation RelFacil {}: AnimatLab adds G·(RelFacil − 1) per spike, spinal's `{}` multiplies by it (equal for the first two spikes from rest)",
-                        fmt_num(s.rel_facil),
-                        kind.keyword()
-                    ),
-                );
+                if kind == StpKind::Depress {
+                    report.push(
+                        Disposition::Approximated,
+                        RItem::SynapseType,
+                        t.name.clone(),
+                        t.element.clone(),
+                        format!(
+                            "depression RelFacil {}: AnimatLab adds G·(RelFacil − 1) per spike, spinal's `{}` multiplies by it (equal for the first two spikes from rest)",
+                            fmt_num(s.rel_facil),
+                            kind.keyword()
+                        ),
+                    );
+                }
             }
             ("spiking", p)
         }

@@ -152,7 +152,7 @@ fn minimal_asim_maps_every_supported_element() {
     assert!(close(neuron_param(&imp, "ext_mv", "h_init"), 0.0208));
     assert!(close(neuron_param(&imp, "ext_mv", "m_slope"), 45.81));
     assert_eq!(neuron_decl(&imp, "ext_mv").base.name, "animatlab_graded");
-    // The spiking link: G·Size_post = 3 µS, delay kept, facilitation as stp.
+    // The spiking link: G·Size_post = 3 µS, delay kept, facilitation as additive stp.
     let conn = imp
         .ast
         .items
@@ -172,7 +172,7 @@ fn minimal_asim_maps_every_supported_element() {
         3e-6
     ));
     assert!(
-        imp.text.contains("stp = facilitate(1.5, 100 ms)"),
+        imp.text.contains("stp = facilitate_add(1.5, 100 ms)"),
         "{}",
         imp.text
     );
@@ -192,7 +192,14 @@ fn minimal_asim_maps_every_supported_element() {
     let render = imp.report.render();
     assert!(render.contains("minimal.asim:"), "{render}");
     assert!(render.contains("`Pulse A`"), "{render}");
-    round_trip("minimal_asim", &imp);
+    assert!(!render.contains("facilitation RelFacil"), "{render}");
+    let checked = round_trip("minimal_asim", &imp);
+    // AnimatLab's facilitation is additive, and so is the kernel class it compiles to.
+    let spec = spinal_net::compile(&checked).spec;
+    let stp: Vec<_> = spec.classes.iter().filter_map(|c| c.stp).collect();
+    assert_eq!(stp.len(), 1, "{stp:?}");
+    assert_eq!(stp[0].mode, spinal_kernel::StpMode::Additive);
+    assert!(close(stp[0].factor, 1.5) && close(stp[0].tau, 0.1));
 }
 
 #[test]

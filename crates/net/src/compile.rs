@@ -230,8 +230,9 @@ fn neuron_spec(n: &crate::graph::Neuron, dt: f64) -> k::NeuronSpec {
     }
 }
 
-/// The class key of a spiking synapse: bits of (E_syn, tau, stp factor, stp tau).
-type ClassKey = (u64, u64, u64, u64);
+/// The class key of a spiking synapse: bits of (E_syn, tau, stp factor, stp tau), and
+/// whether the plasticity is additive.
+type ClassKey = (u64, u64, u64, u64, bool);
 
 fn build(net: &Network) -> CompiledKernel {
     let dt = net.sim().dt;
@@ -253,10 +254,15 @@ fn build(net: &Network) -> CompiledKernel {
 
     // Classes: first the distinct keys, sorted, so class ids do not depend on source order.
     let mut class_of: BTreeMap<ClassKey, k::SynClassId> = BTreeMap::new();
-    let key_of = |e: f64, tau: f64, f: f64, t: f64| -> ClassKey {
-        // Without plasticity the recovery constant is meaningless: do not split classes on it.
-        let t = if f == 1.0 { 0.0 } else { t };
-        (e.to_bits(), tau.to_bits(), f.to_bits(), t.to_bits())
+    let key_of = |e: f64, tau: f64, f: f64, t: f64, add: f64| -> ClassKey {
+        // Without plasticity its recovery constant and mode are meaningless: do not split
+        // classes on them.
+        let (t, add) = if f == 1.0 {
+            (0.0, false)
+        } else {
+            (t, add != 0.0)
+        };
+        (e.to_bits(), tau.to_bits(), f.to_bits(), t.to_bits(), add)
     };
     // Types without overrides map to one key each; only overridden synapses need a lookup.
     let type_keys: Vec<Option<ClassKey>> = net
@@ -265,7 +271,13 @@ fn build(net: &Network) -> CompiledKernel {
         .map(|t| {
             (t.kind == SynKind::Spiking).then(|| {
                 let g = |p: S| t.params[p as usize];
-                key_of(g(S::ESyn), g(S::Tau), g(S::StpFactor), g(S::StpTau))
+                key_of(
+                    g(S::ESyn),
+                    g(S::Tau),
+                    g(S::StpFactor),
+                    g(S::StpTau),
+                    g(S::StpAdd),
+                )
             })
         })
         .collect();
@@ -279,6 +291,7 @@ fn build(net: &Network) -> CompiledKernel {
                 s.param(S::Tau),
                 s.param(S::StpFactor),
                 s.param(S::StpTau),
+                s.param(S::StpAdd),
             );
             class_of.insert(key, k::SynClassId(0));
         }
@@ -286,11 +299,12 @@ fn build(net: &Network) -> CompiledKernel {
     let mut classes = Vec::with_capacity(class_of.len());
     for (i, (key, id)) in class_of.iter_mut().enumerate() {
         *id = k::SynClassId(i as u32);
-        let (e, tau, f, t) = (
+        let (e, tau, f, t, add) = (
             f64::from_bits(key.0),
             f64::from_bits(key.1),
             f64::from_bits(key.2),
             f64::from_bits(key.3),
+            key.4,
         );
         classes.push(k::SynClassSpec {
             kind: k::SynKind::Conductance { e_syn: e },
@@ -298,7 +312,11 @@ fn build(net: &Network) -> CompiledKernel {
             stp: (f != 1.0).then_some(k::Stp {
                 factor: f,
                 tau: t,
-                mode: k::StpMode::Multiplicative,
+                mode: if add {
+                    k::StpMode::Additive
+                } else {
+                    k::StpMode::Multiplicative
+                },
             }),
             volt_dep: None,
         });
@@ -345,7 +363,13 @@ fn build(net: &Network) -> CompiledKernel {
                 let class = if plain {
                     type_class[s.ty_id().0 as usize].unwrap_or(k::SynClassId(0))
                 } else {
-                    class_of[&key_of(get(S::ESyn), get(S::Tau), get(S::StpFactor), get(S::StpTau))]
+                    class_of[&key_of(
+                        get(S::ESyn),
+                        get(S::Tau),
+                        get(S::StpFactor),
+                        get(S::StpTau),
+                        get(S::StpAdd),
+                    )]
                 };
                 let steps = (get(S::Delay) / dt).round();
                 let slot = &mut next[pre.0 as usize];

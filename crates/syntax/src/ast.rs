@@ -625,7 +625,8 @@ pub enum ValueKind {
     Ref(Ident),
     /// `tune(init, lo .. hi)`: a value the tuner may change within bounds.
     Tune(Box<Tune>),
-    /// `depress(factor, tau)` / `facilitate(factor, tau)`: short-term plasticity.
+    /// `depress(factor, tau)` / `facilitate(factor, tau)` / `facilitate_add(factor, tau)`:
+    /// short-term plasticity.
     Stp(Box<Stp>),
 }
 
@@ -709,7 +710,7 @@ pub struct Tune {
     pub hi: Value,
 }
 
-/// `depress(factor, tau)` / `facilitate(factor, tau)`.
+/// `depress(factor, tau)` / `facilitate(factor, tau)` / `facilitate_add(factor, tau)`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Stp {
     /// Depression or facilitation.
@@ -727,6 +728,9 @@ pub enum StpKind {
     Depress,
     /// Each spike multiplies transmission by a factor above 1.
     Facilitate,
+    /// Each spike adds `factor − 1` (factor ≥ 1) to the relative transmission: AnimatLab's
+    /// facilitation, `Gf ← Gf + G (RelFacil − 1)`.
+    FacilitateAdd,
 }
 
 impl StpKind {
@@ -736,6 +740,7 @@ impl StpKind {
         match self {
             StpKind::Depress => "depress",
             StpKind::Facilitate => "facilitate",
+            StpKind::FacilitateAdd => "facilitate_add",
         }
     }
 }

@@ -162,7 +162,7 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         Rule::value => "a value (like `15 nA`, `0.5`, `true`, a name or `tune(…)`)",
         Rule::tune_arg | Rule::stp_arg => "a number or quantity",
         Rule::tune_call => "`tune(…)`",
-        Rule::stp_call | Rule::stp_kind => "`depress(…)` or `facilitate(…)`",
+        Rule::stp_call | Rule::stp_kind => "`depress(…)`, `facilitate(…)` or `facilitate_add(…)`",
         Rule::param => "a parameter (`name = value`)",
         Rule::param_block => "a parameter block `{ … }`",
         Rule::arg_list => "an argument list `( … )`",
@@ -847,6 +847,9 @@ impl<'t> Builder<'t> {
                     match q.as_rule() {
                         Rule::stp_kind if q.as_str() == "facilitate" => {
                             kind = StpKind::Facilitate;
+                        }
+                        Rule::stp_kind if q.as_str() == "facilitate_add" => {
+                            kind = StpKind::FacilitateAdd;
                         }
                         Rule::stp_arg => args.push(self.value(q)),
                         _ => {}

@@ -209,7 +209,9 @@ impl Compiled {
                     params: SynParam::ALL
                         .iter()
                         .filter(|p| p.applies_to(ty.kind))
-                        .map(|p| (p.name().to_string(), c(s.param(*p))))
+                        .map(|p| (*p, c(s.param(*p))))
+                        .filter(|(p, v)| p.shown(*v))
+                        .map(|(p, v)| (p.name().to_string(), v))
                         .collect(),
                 }
             })

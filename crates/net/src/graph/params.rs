@@ -228,6 +228,7 @@ syn_params! {
     Delay = "delay", SEC, 0.0, [Spiking], "transmission delay";
     StpFactor = "stp_factor", ONE, 1.0, [Spiking], "plasticity factor per spike (1: none)";
     StpTau = "stp_tau", SEC, 1.0, [Spiking], "plasticity recovery time constant";
+    StpAdd = "stp_additive", FLAG, 0.0, [Spiking], "plasticity adds factor − 1 per spike instead of multiplying (set by `facilitate_add`)";
     VLo = "V_lo", VOLT, -0.060, [Graded], "presynaptic potential of zero transmission";
     VHi = "V_hi", VOLT, -0.040, [Graded], "presynaptic potential of full transmission";
     G = "g", SIEMENS, 0.0, [Electrical], "gap-junction conductance (below V_on when rectifying)";
@@ -240,6 +241,20 @@ syn_params! {
 pub(crate) const N_SYN_PARAMS: usize = SynParam::ALL.len();
 
 impl SynParam {
+    /// Whether source text may set it by name; `stp_additive` is set only through
+    /// `stp = facilitate_add(…)`, which sets the factor and time constant with it.
+    #[must_use]
+    pub(crate) fn in_source(self) -> bool {
+        self != SynParam::StpAdd
+    }
+
+    /// Whether the compiled form lists it at value `v`: `stp_additive` only when set, so
+    /// that networks without additive plasticity compile as they always did.
+    #[must_use]
+    pub(crate) fn shown(self, v: f64) -> bool {
+        self != SynParam::StpAdd || v != 0.0
+    }
+
     /// Looks a parameter up by its source name.
     #[must_use]
     pub(crate) fn from_name(s: &str) -> Option<SynParam> {
@@ -255,11 +270,11 @@ pub(crate) fn neuron_param_names(model: Model) -> impl Iterator<Item = &'static 
         .map(|p| p.name())
 }
 
-/// The parameter names valid for `kind` (plus `stp` for spiking synapses).
+/// The parameter names valid for `kind` in source (plus `stp` for spiking synapses).
 pub(crate) fn syn_param_names(kind: SynKind) -> impl Iterator<Item = &'static str> {
     SynParam::ALL
         .iter()
-        .filter(move |p| p.applies_to(kind))
+        .filter(move |p| p.applies_to(kind) && p.in_source())
         .map(|p| p.name())
         .chain((kind == SynKind::Spiking).then_some("stp"))
 }

@@ -985,7 +985,8 @@ impl<'a> Lowerer<'a> {
         Some(id)
     }
 
-    /// The synapse parameters one `name = value` sets (`stp` sets two).
+    /// The synapse parameters one `name = value` sets (`stp` sets three: factor, time
+    /// constant and mode).
     fn syn_values(
         &mut self,
         name: &ast::Ident,
@@ -995,12 +996,16 @@ impl<'a> Lowerer<'a> {
     ) -> Vec<(SynParam, Typed)> {
         if name.name == "stp" && kind == SynKind::Spiking {
             return match self.expect_stp(val, at) {
-                Some((f, t)) => vec![(SynParam::StpFactor, f), (SynParam::StpTau, t)],
+                Some((f, t, add)) => vec![
+                    (SynParam::StpFactor, f),
+                    (SynParam::StpTau, t),
+                    (SynParam::StpAdd, add),
+                ],
                 None => Vec::new(),
             };
         }
         match SynParam::from_name(&name.name) {
-            Some(p) if p.applies_to(kind) => self
+            Some(p) if p.applies_to(kind) && p.in_source() => self
                 .expect(val, p.ty(), p.name(), at)
                 .map(|t| vec![(p, t)])
                 .unwrap_or_default(),

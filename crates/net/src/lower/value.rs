@@ -274,9 +274,9 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    /// A plasticity rule: factor and recovery time constant, with the factor's range
-    /// checked against the rule's direction.
-    pub(crate) fn expect_stp(&mut self, val: &Val, at: Span) -> Option<(Typed, Typed)> {
+    /// A plasticity rule: factor, recovery time constant and whether it is additive (1) or
+    /// multiplicative (0), with the factor's range checked against the rule's direction.
+    pub(crate) fn expect_stp(&mut self, val: &Val, at: Span) -> Option<(Typed, Typed, Typed)> {
         let Val::Stp {
             kind, factor, tau, ..
         } = val
@@ -288,7 +288,7 @@ impl<'a> Lowerer<'a> {
                     format!("`stp` needs a plasticity rule, found {}", val.describe()),
                 )
                 .with_help(
-                    "write `stp = depress(0.95, 1000 ms)` or `stp = facilitate(1.1, 200 ms)`",
+                    "write `stp = depress(0.95, 1000 ms)`, `stp = facilitate(1.1, 200 ms)` or `stp = facilitate_add(1.1, 200 ms)`",
                 ),
             );
             return None;
@@ -303,7 +303,7 @@ impl<'a> Lowerer<'a> {
         let (f, t) = (f?, t?);
         let ok = match kind {
             StpKind::Depress => f.v > 0.0 && f.v <= 1.0,
-            StpKind::Facilitate => f.v >= 1.0,
+            StpKind::Facilitate | StpKind::FacilitateAdd => f.v >= 1.0,
         };
         if !ok {
             let (msg, help) = match kind {
@@ -311,7 +311,7 @@ impl<'a> Lowerer<'a> {
                     format!("depression factor {} is outside (0, 1]", fmt_plain(f.v)),
                     "a factor of 1 is no depression; above 1 write `facilitate(...)`",
                 ),
-                StpKind::Facilitate => (
+                StpKind::Facilitate | StpKind::FacilitateAdd => (
                     format!("facilitation factor {} is below 1", fmt_plain(f.v)),
                     "below 1 the synapse depresses: write `depress(...)`",
                 ),
@@ -319,7 +319,16 @@ impl<'a> Lowerer<'a> {
             self.diag(Diagnostic::new(Code::OUT_OF_RANGE, f.span, msg).with_help(help));
             return None;
         }
-        Some((f, t))
+        let add = Typed {
+            v: if *kind == StpKind::FacilitateAdd {
+                1.0
+            } else {
+                0.0
+            },
+            span: at,
+            tune: None,
+        };
+        Some((f, t, add))
     }
 }
 
