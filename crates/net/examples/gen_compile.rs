@@ -8,7 +8,8 @@
 //!
 //! `modular` (the default) writes a module of K neurons and K×K connections instantiated
 //! N/K times; `explicit` writes every connection out (the parser caps a file at 16 MiB,
-//! about 800 000 connection lines).
+//! about 800 000 connection lines). A fourth argument `canon` also builds the canonical
+//! compiled form (`spinal compile`'s output) and renders it as text, and reports that too.
 
 #[path = "../benches/gen/mod.rs"]
 mod gen;
@@ -22,6 +23,7 @@ fn main() {
     let n: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(100_000);
     let k: usize = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(100);
     let style = args.get(3).map_or("modular", String::as_str);
+    let canon = args.get(4).is_some_and(|a| a == "canon");
     let t0 = Instant::now();
     let text = match style {
         "explicit" => gen::explicit(n, k),
@@ -75,4 +77,19 @@ fn main() {
         t_compile.as_secs_f64(),
         (t_parse + t_lower + t_check + t_compile).as_secs_f64()
     );
+    drop(compiled);
+    if canon {
+        let t = Instant::now();
+        let c = spinal_net::Compiled::new(&checked);
+        let t_canon = t.elapsed();
+        let t = Instant::now();
+        let text = c.to_text();
+        println!(
+            "canonical form {:.3} s  text {:.3} s ({} bytes, {})",
+            t_canon.as_secs_f64(),
+            t.elapsed().as_secs_f64(),
+            text.len(),
+            c.hash
+        );
+    }
 }

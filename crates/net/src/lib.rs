@@ -27,6 +27,7 @@ mod canon;
 mod check;
 mod compile;
 mod dot;
+mod fx;
 mod graph;
 mod lower;
 mod retune;

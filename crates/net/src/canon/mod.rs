@@ -19,6 +19,7 @@ mod text;
 pub use diff::{diff, Change, Diff};
 
 use crate::check::CheckedNetwork;
+use crate::fx::FxHashMap;
 use crate::graph::{Body, Network, NeuronParam, SynParam, Transfer, Ty};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -183,40 +184,61 @@ impl Compiled {
     }
 
     pub(crate) fn from_network(net: &Network) -> Compiled {
-        let mut neurons: Vec<CNeuron> = net
-            .neurons()
-            .map(|(_, n)| CNeuron {
-                name: n.name.clone(),
-                model: n.model.name().to_string(),
-                params: NeuronParam::ALL
-                    .iter()
-                    .filter(|p| p.applies_to(n.model))
-                    .map(|p| (p.name().to_string(), c(n.param(*p))))
-                    .collect(),
-            })
-            .collect();
-        neurons.sort_by(|a, b| a.name.cmp(&b.name));
-        let mut synapses: Vec<CSynapse> = net
-            .synapses()
-            .map(|s| {
-                let ty = s.ty();
+        // The same few values recur in every neuron and synapse; round each once.
+        let mut memo: FxHashMap<u64, f64> = FxHashMap::default();
+        let mut cm = |x: f64| *memo.entry(x.to_bits()).or_insert_with(|| c(x));
+        let mut neurons: Vec<(u32, CNeuron)> = Vec::with_capacity(net.neuron_count());
+        for (id, n) in net.neurons() {
+            let mut params = BTreeMap::new();
+            for p in NeuronParam::ALL.iter().filter(|p| p.applies_to(n.model)) {
+                params.insert(p.name().to_string(), cm(n.param(*p)));
+            }
+            neurons.push((
+                id.0,
+                CNeuron {
+                    name: n.name.clone(),
+                    model: n.model.name().to_string(),
+                    params,
+                },
+            ));
+        }
+        neurons.sort_by(|a, b| a.1.name.cmp(&b.1.name));
+        // Names are unique, so their rank orders synapses as the names do, by integers.
+        let mut rank = vec![0u32; neurons.len()];
+        for (r, (id, _)) in neurons.iter().enumerate() {
+            rank[*id as usize] = r as u32;
+        }
+        let neurons: Vec<CNeuron> = neurons.into_iter().map(|(_, n)| n).collect();
+        let mut synapses: Vec<(u32, u32, CSynapse)> = Vec::with_capacity(net.synapse_count());
+        for s in net.synapses() {
+            let ty = s.ty();
+            let mut params = BTreeMap::new();
+            for p in SynParam::ALL.iter().filter(|p| p.applies_to(ty.kind)) {
+                let v = cm(s.param(*p));
+                if p.shown(v) {
+                    params.insert(p.name().to_string(), v);
+                }
+            }
+            let (pre, post) = (s.pre().0 as usize, s.post().0 as usize);
+            synapses.push((
+                rank[pre],
+                rank[post],
                 CSynapse {
-                    pre: net.neuron(s.pre()).name.clone(),
-                    post: net.neuron(s.post()).name.clone(),
+                    pre: neurons[rank[pre] as usize].name.clone(),
+                    post: neurons[rank[post] as usize].name.clone(),
                     kind: ty.kind.name().to_string(),
                     ty: ty.name.clone(),
                     arrow: s.arrow().word().to_string(),
-                    params: SynParam::ALL
-                        .iter()
-                        .filter(|p| p.applies_to(ty.kind))
-                        .map(|p| (*p, c(s.param(*p))))
-                        .filter(|(p, v)| p.shown(*v))
-                        .map(|(p, v)| (p.name().to_string(), v))
-                        .collect(),
-                }
-            })
-            .collect();
-        synapses.sort_by(syn_order);
+                    params,
+                },
+            ));
+        }
+        synapses.sort_unstable_by(|a, b| {
+            (a.0, a.1)
+                .cmp(&(b.0, b.1))
+                .then_with(|| syn_order(&a.2, &b.2))
+        });
+        let synapses: Vec<CSynapse> = synapses.into_iter().map(|(_, _, s)| s).collect();
         let mut sensors: Vec<CSense> = net
             .sensors()
             .iter()
@@ -305,14 +327,23 @@ impl Compiled {
     /// The content hash of this network's meaning (see the module invariants).
     #[must_use]
     pub fn compute_hash(&self) -> String {
-        let mut blank = self.clone();
-        blank.hash = String::new();
-        blank.network = String::new();
-        let mut h = Sha256::new();
+        // The JSON of `self` with the hash and the name blanked, streamed into the hash.
+        let blank = Blank {
+            format: &self.format,
+            network: "",
+            hash: "",
+            sim: &self.sim,
+            body: &self.body,
+            neurons: &self.neurons,
+            synapses: &self.synapses,
+            sensors: &self.sensors,
+            motors: &self.motors,
+            tunables: &self.tunables,
+        };
+        let mut h = HashWriter(Sha256::new());
         // Serialising plain data with string keys cannot fail.
-        let bytes = serde_json::to_vec(&blank).unwrap_or_default();
-        h.update(&bytes);
-        let digest = h.finalize();
+        let _ = serde_json::to_writer(&mut h, &blank);
+        let digest = h.0.finalize();
         let mut s = String::with_capacity(7 + 64);
         s.push_str("sha256:");
         for b in digest {
@@ -357,6 +388,34 @@ impl Compiled {
     #[must_use]
     pub fn to_text(&self) -> String {
         text::render(self)
+    }
+}
+
+/// [`Compiled`] by reference, serialised exactly as it is (same fields, same order).
+#[derive(Serialize)]
+struct Blank<'a> {
+    format: &'a str,
+    network: &'a str,
+    hash: &'a str,
+    sim: &'a CSim,
+    body: &'a CBody,
+    neurons: &'a [CNeuron],
+    synapses: &'a [CSynapse],
+    sensors: &'a [CSense],
+    motors: &'a [CMotor],
+    tunables: &'a [CTunable],
+}
+
+/// Feeds written bytes to the hash.
+struct HashWriter(Sha256);
+
+impl std::io::Write for HashWriter {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.0.update(buf);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
     }
 }
 

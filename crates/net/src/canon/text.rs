@@ -2,13 +2,33 @@
 //! with SI-prefixed units. Deterministic; meant for people and for snapshot tests.
 
 use super::{neuron_unit, show, syn_unit, transfer_unit, CTransfer, Compiled};
+use crate::fx::FxHashMap;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-fn params(out: &mut String, p: &BTreeMap<String, f64>, unit: impl Fn(&str) -> String) {
+/// Values as shown, by parameter name and value bits: a network of millions of synapses
+/// has a handful of distinct values, each formatted once.
+type Shown = FxHashMap<String, FxHashMap<u64, String>>;
+
+fn params(
+    out: &mut String,
+    p: &BTreeMap<String, f64>,
+    unit: impl Fn(&str) -> String,
+    memo: &mut Shown,
+) {
     out.push_str(" {");
     for (k, v) in p {
-        let _ = write!(out, " {k} = {}", show(*v, &unit(k)));
+        if !memo.contains_key(k.as_str()) {
+            memo.insert(k.clone(), FxHashMap::default());
+        }
+        let by_value = memo.get_mut(k.as_str()).expect("inserted above");
+        let shown = by_value
+            .entry(v.to_bits())
+            .or_insert_with(|| show(*v, &unit(k)));
+        out.push(' ');
+        out.push_str(k);
+        out.push_str(" = ");
+        out.push_str(shown);
     }
     out.push_str(" }");
 }
@@ -27,7 +47,9 @@ fn transfer(out: &mut String, t: &CTransfer) {
 }
 
 pub(super) fn render(c: &Compiled) -> String {
-    let mut out = String::new();
+    // About 150 bytes a synapse line, 600 a neuron line.
+    let mut out = String::with_capacity(c.synapses.len() * 150 + c.neurons.len() * 600 + 4096);
+    let (mut neuron_memo, mut syn_memo) = (Shown::default(), Shown::default());
     let _ = writeln!(out, "# {}", c.format);
     let _ = writeln!(out, "network {}", c.network);
     let _ = writeln!(out, "hash {}", c.hash);
@@ -61,7 +83,7 @@ pub(super) fn render(c: &Compiled) -> String {
     );
     for n in &c.neurons {
         let _ = write!(out, "neuron {} : {}", n.name, n.model);
-        params(&mut out, &n.params, neuron_unit);
+        params(&mut out, &n.params, neuron_unit, &mut neuron_memo);
         out.push('\n');
     }
     for s in &c.synapses {
@@ -70,12 +92,22 @@ pub(super) fn render(c: &Compiled) -> String {
             "electrical" => "<->",
             _ => "->",
         };
-        let _ = write!(
-            out,
-            "synapse {} {arrow} {} : {} ({})",
-            s.pre, s.post, s.ty, s.kind
-        );
-        params(&mut out, &s.params, syn_unit);
+        for part in [
+            "synapse ",
+            s.pre.as_str(),
+            " ",
+            arrow,
+            " ",
+            s.post.as_str(),
+            " : ",
+            s.ty.as_str(),
+            " (",
+            s.kind.as_str(),
+            ")",
+        ] {
+            out.push_str(part);
+        }
+        params(&mut out, &s.params, syn_unit, &mut syn_memo);
         out.push('\n');
     }
     for s in &c.sensors {

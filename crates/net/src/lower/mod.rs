@@ -20,11 +20,10 @@
 //! E0307–E0309 (values known to be wrong before checking), E0405 (body), E0501–E0503
 //! (expansion). Their documentation is in `check/doc.rs`.
 
-mod fx;
 mod names;
 mod value;
 
-use fx::FxHashMap;
+use crate::fx::FxHashMap;
 pub(crate) use names::suggest;
 pub(crate) use value::canon;
 use value::{Args, Typed, Val};

@@ -1,6 +1,7 @@
-//! A small, fast, non-cryptographic hasher (the Fx hash of rustc) for the lowerer's maps of
-//! names, which see one lookup per synapse end. Lowering never iterates these maps in an
-//! order that reaches its output, so the hash only has to be fast.
+//! A small, fast, non-cryptographic hasher (the Fx hash of rustc) for maps on hot paths:
+//! the lowerer's maps of names (one lookup per synapse end) and the canonical form's
+//! memos. None of them is iterated in an order that reaches an output, so the hash only
+//! has to be fast.
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
