@@ -76,6 +76,10 @@ pub struct Kernel {
     pub(crate) j_tot: Vec<f64>,
     /// Every neuron is spiking with reset (plain mode then does not read the flags).
     pub(crate) uniform_lif: bool,
+    /// Plain mode: whether block b (neurons 8b..8b + 8) holds any target of class c, at
+    /// `c · blocks + b`. The pools of a block no synapse of the class reaches stay 0, and
+    /// adding 0 to G and J changes nothing, so the pass skips them.
+    pub(crate) class_live: Vec<bool>,
     // Inputs.
     pub(crate) in_neuron: Vec<u32>,
     pub(crate) in_transfer: Vec<Transfer>,
@@ -222,6 +226,11 @@ impl Kernel {
             .flags
             .iter()
             .all(|&f| f & (F_SPIKING | F_RESET) == F_SPIKING | F_RESET);
+        let blocks = n.div_ceil(crate::step::BLOCK);
+        let mut class_live = vec![false; nk * blocks];
+        for s in &spec.spiking {
+            class_live[s.class.index() * blocks + s.post.index() / crate::step::BLOCK] = true;
+        }
         let leak_only = extra.is_empty() && cls.cg.iter().all(|&g| g == 0.0);
         let mut kernel = Kernel {
             dt,
@@ -244,6 +253,7 @@ impl Kernel {
             g_tot: vec![0.0; n],
             j_tot: vec![0.0; n],
             uniform_lif,
+            class_live,
             plain: plain_csr,
             stp,
             rings,

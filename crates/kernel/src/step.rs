@@ -254,7 +254,7 @@ fn totals(k: &mut Kernel) {
 }
 
 /// Neurons per block of the plain membrane pass.
-const BLOCK: usize = 8;
+pub(crate) const BLOCK: usize = 8;
 
 /// Whether a potential is a divergence (NaN or beyond ±1 V): one comparison, true for NaN.
 #[inline(always)]
@@ -294,6 +294,8 @@ struct Plain<'a> {
     flags: &'a [u8],
     ref_steps: &'a [u32],
     cls: &'a crate::kernel::Classes,
+    /// See `Kernel::class_live`.
+    class_live: &'a [bool],
     spikes: &'a mut Vec<NeuronId>,
     spike_v: &'a mut Vec<f64>,
     diverged: Option<(u32, f64)>,
@@ -344,6 +346,7 @@ fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool>(
         flags: &p.flags[..n],
         ref_steps: &p.ref_steps[..n],
         cls: &k.cls,
+        class_live: &k.class_live,
         spikes: &mut k.spikes,
         spike_v: &mut k.spike_v,
         diverged: None,
@@ -403,7 +406,11 @@ fn block<const L: usize, const LEAK_ONLY: bool, const UNIFORM: bool>(
             }
         }
         let cls = s.cls;
+        let blocks = n.div_ceil(BLOCK);
         for c in 0..cls.decay.len() {
+            if !s.class_live[c * blocks + base / BLOCK] {
+                continue;
+            }
             let pc: &mut [f64; L] = (&mut s.pool[c * n + base..c * n + base + L])
                 .try_into()
                 .expect("block");
