@@ -80,6 +80,9 @@ pub struct Kernel {
     /// `c · blocks + b`. The pools of a block no synapse of the class reaches stay 0, and
     /// adding 0 to G and J changes nothing, so the pass skips them.
     pub(crate) class_live: Vec<bool>,
+    /// Plain mode: every neuron has the same θ0, g_leak and dt/C (so the same 1/g_leak and
+    /// leak decay): the pass reads them once instead of streaming them.
+    pub(crate) shared_params: bool,
     // Inputs.
     pub(crate) in_neuron: Vec<u32>,
     pub(crate) in_transfer: Vec<Transfer>,
@@ -231,6 +234,10 @@ impl Kernel {
         for s in &spec.spiking {
             class_live[s.class.index() * blocks + s.post.index() / crate::step::BLOCK] = true;
         }
+        let same = |a: &[f64]| a.iter().all(|x| x.to_bits() == a[0].to_bits());
+        let shared_params = [&p.theta0, &p.g_leak, &p.inv_g_leak, &p.d_leak, &p.dt_over_c]
+            .iter()
+            .all(|a| same(a));
         let leak_only = extra.is_empty() && cls.cg.iter().all(|&g| g == 0.0);
         let mut kernel = Kernel {
             dt,
@@ -254,6 +261,7 @@ impl Kernel {
             j_tot: vec![0.0; n],
             uniform_lif,
             class_live,
+            shared_params,
             plain: plain_csr,
             stp,
             rings,

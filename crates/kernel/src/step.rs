@@ -312,16 +312,20 @@ struct Plain<'a> {
 /// `refractory`, then get `v_reset`. The results are those of the one-neuron-at-a-time order
 /// of events in the crate docs (and of [`membrane_general`]), bit for bit.
 fn membrane_plain(k: &mut Kernel) -> Option<(u32, f64)> {
-    match (k.leak_only, k.uniform_lif) {
-        (true, true) => membrane_blocks::<true, true>(k),
-        (true, false) => membrane_blocks::<true, false>(k),
-        (false, true) => membrane_blocks::<false, true>(k),
-        (false, false) => membrane_blocks::<false, false>(k),
+    match (k.leak_only, k.uniform_lif, k.shared_params) {
+        (true, true, true) => membrane_blocks::<true, true, true>(k),
+        (true, true, false) => membrane_blocks::<true, true, false>(k),
+        (true, false, true) => membrane_blocks::<true, false, true>(k),
+        (true, false, false) => membrane_blocks::<true, false, false>(k),
+        (false, true, true) => membrane_blocks::<false, true, true>(k),
+        (false, true, false) => membrane_blocks::<false, true, false>(k),
+        (false, false, true) => membrane_blocks::<false, false, true>(k),
+        (false, false, false) => membrane_blocks::<false, false, false>(k),
     }
 }
 
 #[inline(always)]
-fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool>(
+fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool, const SHARED: bool>(
     k: &mut Kernel,
 ) -> Option<(u32, f64)> {
     let n = k.n;
@@ -353,10 +357,10 @@ fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool>(
     };
     let full = n / BLOCK * BLOCK;
     for base in (0..full).step_by(BLOCK) {
-        block::<BLOCK, LEAK_ONLY, UNIFORM>(&mut s, base);
+        block::<BLOCK, LEAK_ONLY, UNIFORM, SHARED>(&mut s, base);
     }
     for base in full..n {
-        block::<1, LEAK_ONLY, UNIFORM>(&mut s, base);
+        block::<1, LEAK_ONLY, UNIFORM, SHARED>(&mut s, base);
     }
 
     // Refractory neurons with reset are held at v_reset; those still refractory in the next
@@ -384,18 +388,27 @@ fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool>(
 /// Neurons `base..base + L` of the plain pass: totals (leak, sparse contributions, classes
 /// in order), pool decay, the exact membrane update, and the per-neuron path where needed.
 #[inline(always)]
-fn block<const L: usize, const LEAK_ONLY: bool, const UNIFORM: bool>(
+fn block<const L: usize, const LEAK_ONLY: bool, const UNIFORM: bool, const SHARED: bool>(
     s: &mut Plain<'_>,
     base: usize,
 ) {
     let n = s.n;
     let r = base..base + L;
     let arr = |a: &[f64]| -> [f64; L] { a[r.clone()].try_into().expect("block") };
+    // A parameter every neuron shares (θ, g_leak and the constants derived from them, in a
+    // population of identical neurons) is read once, not streamed.
+    let par = |a: &[f64]| -> [f64; L] {
+        if SHARED {
+            [a[0]; L]
+        } else {
+            arr(a)
+        }
+    };
     let mut hit = false;
     {
         let vb: &mut [f64; L] = (&mut s.v[r.clone()]).try_into().expect("block");
         let mut jt = arr(s.j_base);
-        let mut gt = if LEAK_ONLY { [0.0; L] } else { arr(s.g_leak) };
+        let mut gt = if LEAK_ONLY { [0.0; L] } else { par(s.g_leak) };
         if !s.ex_j.is_empty() {
             let (eg, ej) = (arr(s.ex_g), arr(s.ex_j));
             for j in 0..L {
@@ -447,9 +460,9 @@ fn block<const L: usize, const LEAK_ONLY: bool, const UNIFORM: bool>(
                 }
             }
         }
-        let (th, ig) = (arr(s.theta), arr(s.inv_g_leak));
+        let (th, ig) = (par(s.theta), par(s.inv_g_leak));
         if LEAK_ONLY {
-            let dl = arr(s.d_leak);
+            let dl = par(s.d_leak);
             for j in 0..L {
                 let v_inf = jt[j] * ig[j];
                 let v1 = v_inf + (vb[j] - v_inf) * dl[j];
@@ -460,7 +473,7 @@ fn block<const L: usize, const LEAK_ONLY: bool, const UNIFORM: bool>(
             // Exact for G and J held over the step: v → v∞ with time constant C/G. exp in
             // three stages over the block: the arithmetic stages vectorise, the table loads
             // between them need not.
-            let (gl, dc) = (arr(s.g_leak), arr(s.dt_over_c));
+            let (gl, dc) = (par(s.g_leak), par(s.dt_over_c));
             let mut kk = [0i64; L];
             let mut rr = [0.0f64; L];
             for j in 0..L {

@@ -76,8 +76,24 @@ fn conductance_network_with_mixed_neurons() {
             }
             2 => n.spiking = false,
             3 => n.t_ref = 0.0,
+            // Heterogeneous parameters (no shared θ0, g_leak, C).
+            4 => {
+                n.g_leak *= 1.3;
+                n.c *= 0.9;
+                n.v_th += 1e-3;
+            }
             _ => {}
         }
+    }
+    assert!(same(&spec, 3_000) > 300);
+}
+
+#[test]
+fn current_network_heterogeneous() {
+    let mut spec = random_network(300, 30, 8);
+    for n in spec.neurons.iter_mut().step_by(5) {
+        n.g_leak *= 0.8;
+        n.v_th -= 2e-3;
     }
     assert!(same(&spec, 3_000) > 300);
 }
