@@ -123,13 +123,15 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
     }
 
     // 6. AHP conductances decay, and jump at this step's spikes.
-    for s in 0..k.ahp.neuron.len() {
-        k.ahp.g[s] *= k.ahp.decay[s];
-    }
-    for &NeuronId(i) in &k.spikes {
-        let s = k.ahp.slot[i as usize];
-        if s != u32::MAX {
-            k.ahp.g[s as usize] += k.ahp.g_inc[s as usize];
+    if !k.ahp.neuron.is_empty() {
+        for s in 0..k.ahp.neuron.len() {
+            k.ahp.g[s] *= k.ahp.decay[s];
+        }
+        for &NeuronId(i) in &k.spikes {
+            let s = k.ahp.slot[i as usize];
+            if s != u32::MAX {
+                k.ahp.g[s as usize] += k.ahp.g_inc[s as usize];
+            }
         }
     }
 
