@@ -1,6 +1,6 @@
 //! `spinal compile FILE [--format text|json] [-o OUT]`: the canonical compiled network.
 
-use super::{report_diagnostics, write_atomic};
+use super::{emit, report_diagnostics};
 use crate::Front;
 use std::path::PathBuf;
 
@@ -37,17 +37,5 @@ pub(crate) fn run(args: &Args) -> u8 {
         Format::Text => compiled.to_text(),
         Format::Json => compiled.to_json(),
     };
-    match &args.output {
-        Some(path) => match write_atomic(path, text.as_bytes()) {
-            Ok(()) => 0,
-            Err(e) => {
-                eprintln!("{e}");
-                1
-            }
-        },
-        None => {
-            print!("{text}");
-            0
-        }
-    }
+    emit(args.output.as_deref(), &text)
 }

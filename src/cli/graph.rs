@@ -1,7 +1,7 @@
 //! `spinal graph FILE [--format dot|svg] [-o OUT]`: the network as a graph. SVG is laid out
 //! by Graphviz's `dot` program (Debian package `graphviz`) when it is installed.
 
-use super::{report_diagnostics, write_atomic};
+use super::{emit, report_diagnostics};
 use crate::Front;
 use std::path::PathBuf;
 
@@ -44,17 +44,5 @@ pub(crate) fn run(args: &Args) -> u8 {
             }
         },
     };
-    match &args.output {
-        Some(path) => match write_atomic(path, text.as_bytes()) {
-            Ok(()) => 0,
-            Err(e) => {
-                eprintln!("{e}");
-                1
-            }
-        },
-        None => {
-            print!("{text}");
-            0
-        }
-    }
+    emit(args.output.as_deref(), &text)
 }

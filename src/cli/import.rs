@@ -1,7 +1,7 @@
 //! `spinal import FILE.aproj|FILE.asim [-o OUT.snn] [--strict]`: an AnimatLab neural model
 //! as `.snn` source. What cannot be represented is listed on stderr, never dropped silently.
 
-use super::write_atomic;
+use super::emit;
 use std::path::PathBuf;
 
 /// Arguments of `spinal import`.
@@ -52,17 +52,5 @@ pub(crate) fn run(args: &Args) -> u8 {
     if !report.is_empty() {
         eprint!("{report}");
     }
-    match &args.output {
-        Some(path) => match write_atomic(path, imported.text.as_bytes()) {
-            Ok(()) => 0,
-            Err(e) => {
-                eprintln!("{e}");
-                1
-            }
-        },
-        None => {
-            print!("{}", imported.text);
-            0
-        }
-    }
+    emit(args.output.as_deref(), &imported.text)
 }

@@ -15,7 +15,7 @@ mod run;
 mod sim;
 mod tune;
 
-pub(crate) use output::write_atomic;
+pub(crate) use output::{emit, write_atomic};
 
 /// spinal — compile and simulate declarative spiking neural controllers.
 #[derive(Debug, Parser)]

@@ -26,3 +26,21 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
         .map_err(|e| format!("{}: cannot write: {}", path.display(), e.error))?;
     Ok(())
 }
+
+/// Writes `text` to `path` atomically, or to stdout when there is no path; returns the exit
+/// code (0, or 1 with the error on stderr).
+pub(crate) fn emit(path: Option<&Path>, text: &str) -> u8 {
+    match path {
+        Some(path) => match write_atomic(path, text.as_bytes()) {
+            Ok(()) => 0,
+            Err(e) => {
+                eprintln!("{e}");
+                1
+            }
+        },
+        None => {
+            print!("{text}");
+            0
+        }
+    }
+}

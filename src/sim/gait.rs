@@ -419,16 +419,30 @@ mod tests {
         let hip: Vec<f64> = (0..101)
             .map(|q| (0.3 * (std::f64::consts::TAU * q as f64 / 100.0).cos()).to_degrees())
             .collect();
+        // The knee reference is the synthetic knee's tent (peak at 72 %) upside down: its
+        // correlation must come out as -1, and its RMS as twice the curve's RMS.
+        let tent = |q: usize| {
+            let ph = q as f64 / 100.0;
+            let d = (ph - 0.72).abs().min(1.0 - (ph - 0.72).abs());
+            (1.0 - d).to_degrees()
+        };
         let r = GaitReference {
             path: PathBuf::new(),
-            hip: hip.clone(),
-            knee: hip.iter().map(|v| -v).collect(),
+            hip,
+            knee: (0..101).map(|q| -tent(q)).collect(),
             ankle: vec![0.0; 101],
         };
         let m = metrics(&c, &tr, Some(&r));
         let corr = m.correlation.unwrap();
         assert!(corr[0] > 0.999, "{corr:?}");
-        assert!(m.rms_deg.unwrap()[0] < 0.5);
+        assert!(corr[1] < -0.999, "{corr:?}");
+        let rms = m.rms_deg.unwrap();
+        assert!(rms[0] < 0.5, "{rms:?}");
+        let tent_rms = ((0..101).map(|q| tent(q).powi(2)).sum::<f64>() / 101.0).sqrt();
+        assert!(
+            (rms[1] - 2.0 * tent_rms).abs() < 0.02 * tent_rms,
+            "{rms:?} vs {tent_rms}"
+        );
     }
 
     #[test]

@@ -5,11 +5,16 @@
 //!
 //! | stage | term | weight |
 //! |---|---|---|
-//! | time survived | `1 − walked / duration` | 10⁸ |
+//! | time walked | `1 − min(walked, distance / 0.6 m/s) / duration` | 10⁸ |
 //! | distance | `1 − clamp(distance / (1.2 m/s · duration), 0, 1)` | 10⁶ |
 //! | speed | `min(|mean speed − 1.2 m/s| / 1.2 m/s, 1)` | 10⁴ |
 //! | gait shape | mean of `(1 − r)/2` over hip, knee, ankle against the human reference, of `min(|stance − 0.6| / 0.6, 1)` and of `min(|knee peak phase − 0.72| / 0.5, 1)`; 1 when there is no stride | 100 |
 //! | effort | mean muscle activation over the run | 1 |
+//!
+//! Only time spent going forward at half the target speed or more counts as walked: a body
+//! that stops and balances on one leg survives, but that is not walking, and scoring bare
+//! survival first made that the search's trap (a tuned network that lifted a leg and stood
+//! on the other for 3.6 s before it fell).
 //!
 //! A rollout stops at a fall (early termination), so a short life is also a cheap one.
 
@@ -21,11 +26,13 @@ pub const TARGET_SPEED: f64 = 1.2;
 pub const TARGET_STANCE: f64 = 0.6;
 /// Target phase of the knee's peak flexion (human reference: 72 %).
 pub const TARGET_KNEE_PHASE: f64 = 0.72;
+/// The slowest mean speed at which time survived counts in full as time walked, m/s.
+pub const MIN_WALKING_SPEED: f64 = 0.5 * TARGET_SPEED;
 
 /// The stages of one rollout's cost, each in `[0, 1]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stages {
-    /// Time not survived.
+    /// Time not walked: survived time, credited at most as `distance / MIN_WALKING_SPEED`.
     pub survival: f64,
     /// Distance short of the target.
     pub distance: f64,
@@ -71,8 +78,9 @@ impl Stages {
                 .sum::<f64>()
                 / acts.len() as f64
         };
+        let credited = credited_walk(walked, d);
         Stages {
-            survival: 1.0 - walked / duration,
+            survival: 1.0 - credited / duration,
             distance: 1.0 - (d / (TARGET_SPEED * duration)).clamp(0.0, 1.0),
             speed: ((speed - TARGET_SPEED).abs() / TARGET_SPEED).min(1.0),
             shape,
@@ -92,6 +100,13 @@ impl Stages {
         ];
         t.iter().zip(WEIGHTS).map(|(v, w)| v * w).sum()
     }
+}
+
+/// The part of `survived` seconds that counts as walking for a run that covered `distance`
+/// metres: all of it at a mean speed of [`MIN_WALKING_SPEED`] or more, less when slower.
+#[must_use]
+pub fn credited_walk(survived: f64, distance: f64) -> f64 {
+    survived.min(distance.max(0.0) / MIN_WALKING_SPEED)
 }
 
 #[cfg(test)]
@@ -116,5 +131,16 @@ mod tests {
         assert!(s(0.0, 0.0, 0.4, 1.0, 1.0).cost() < s(0.0, 0.0, 0.5, 0.0, 0.0).cost());
         assert!(s(0.0, 0.0, 0.0, 0.4, 1.0).cost() < s(0.0, 0.0, 0.0, 0.5, 0.0).cost());
         assert_eq!(s(0.0, 0.0, 0.0, 0.0, 0.0).cost(), 0.0);
+    }
+
+    #[test]
+    fn standing_still_is_not_walking() {
+        // Balanced 10 s on one leg, 0.3 m covered: 0.5 s of walking.
+        assert!((credited_walk(10.0, 0.3) - 0.5).abs() < 1e-12);
+        // Backwards counts for nothing; a walk at the target speed counts in full.
+        assert_eq!(credited_walk(10.0, -1.0), 0.0);
+        assert_eq!(credited_walk(10.0, 12.0), 10.0);
+        // Walking 3 s then falling scores less than walking 5 s then falling.
+        assert!(credited_walk(3.0, 3.6) < credited_walk(5.0, 6.0));
     }
 }
