@@ -203,9 +203,13 @@ fn run_inner(a: &Args) -> Result<u8, String> {
     write_report(a, &out, &summary, &terrain, report_ref.as_ref())?;
 
     eprintln!(
-        "{}: {} after {:.2} s, {:.2} m at {:.2} m/s ({}; {:.0}x real time) -> {}",
+        "{}: {} {:.2} s, {:.2} m at {:.2} m/s ({}; {:.0}x real time) -> {}",
         a.file.display(),
-        if out.fell { "fell" } else { "walked" },
+        if out.fell {
+            "fell after"
+        } else {
+            "stayed up for"
+        },
         out.walked_s,
         summary.distance_m,
         summary.mean_speed_mps,

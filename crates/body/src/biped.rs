@@ -134,27 +134,15 @@ impl Biped {
             InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
         let friction = cfg.ground.friction as Real;
         let ground = bodies.insert(RigidBodyBuilder::fixed());
-        let ground_collider = if terrain.slope_deg == 0.0 {
-            ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y))
-        } else {
-            let far = 1000.0;
-            let verts = vec![
-                v2([-far, 0.0]),
-                v2([terrain.slope_start, 0.0]),
-                v2([
-                    terrain.slope_start + far,
-                    terrain.height_at(terrain.slope_start + far),
-                ]),
-            ];
-            ColliderBuilder::polyline(verts, None)
-        };
-        colliders.insert_with_parent(
-            ground_collider
-                .friction(friction)
-                .collision_groups(ground_groups),
-            ground,
-            &mut bodies,
-        );
+        for ground_collider in ground_colliders(terrain) {
+            colliders.insert_with_parent(
+                ground_collider
+                    .friction(friction)
+                    .collision_groups(ground_groups),
+                ground,
+                &mut bodies,
+            );
+        }
         for o in &terrain.obstacles {
             let a = terrain.angle_at(o.distance + 1e-9);
             let c = terrain.obstacle_corners(o);
@@ -792,6 +780,34 @@ impl Biped {
 }
 
 /// Rapier relative angle of a joint (0 hip, 1 knee, 2 ankle, 3 toe) from a launch posture.
+/// The ground's colliders, all solid. Flat ground is a half-space. Uphill, the ground is the
+/// union of the flat half-space and the slope's half-space (the slope's lies below the flat
+/// one before the slope starts), so its flat part is the very same contact as flat ground.
+/// Downhill, the union would be wrong, so the flat part and the slope are two long boxes
+/// (100 m each: short enough that f32 keeps 10 µm in their local frames). A zero-thickness
+/// polyline is avoided: a foot that sinks through it meets its far side.
+fn ground_colliders(terrain: &Terrain) -> Vec<ColliderBuilder> {
+    let flat = || ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y));
+    let start = terrain.slope_start;
+    let a = terrain.slope_deg.to_radians();
+    if terrain.slope_deg == 0.0 {
+        vec![flat()]
+    } else if a > 0.0 {
+        vec![
+            flat(),
+            flat().position(Iso::new(v2([start, 0.0]), a as Real)),
+        ]
+    } else {
+        let (h, t) = (50.0, 0.5);
+        let (sa, ca) = (libm::sin(a), libm::cos(a));
+        let centre = [start + h * ca + t * sa, h * sa - t * ca];
+        vec![
+            ColliderBuilder::cuboid(h as Real, t as Real).translation(v2([start - h, -t])),
+            ColliderBuilder::cuboid(h as Real, t as Real).position(Iso::new(v2(centre), a as Real)),
+        ]
+    }
+}
+
 fn launch_rapier_angle(a: &LegAngles, joint: usize) -> f64 {
     let clinical = [a.hip_deg, a.knee_deg, a.ankle_deg, a.toe_deg][joint].to_radians();
     CLINICAL_SIGN[joint] * clinical
