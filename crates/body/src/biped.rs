@@ -826,3 +826,34 @@ fn collider_aabb(
     let pos = *bodies.get(parent)?.position() * local;
     Some(col.shape().compute_aabb(&pos))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Whether `p` is inside the ground that `ground_colliders` builds for `terrain`.
+    fn in_ground(terrain: &Terrain, p: [f64; 2]) -> bool {
+        ground_colliders(terrain).into_iter().any(|b| {
+            let c = b.build();
+            c.shape().contains_point(c.position(), v2(p))
+        })
+    }
+
+    #[test]
+    fn ground_surface_is_the_terrain_height_on_every_slope() {
+        for deg in [-10.0, -5.0, -1.0, 0.0, 1.0, 5.0, 10.0] {
+            let t: Terrain = format!("slope:{deg}:1").parse().unwrap();
+            for x in [-3.0, 0.0, 0.9, 1.1, 2.0, 10.0, 40.0] {
+                let h = t.height_at(x);
+                assert!(
+                    in_ground(&t, [x, h - 0.001]),
+                    "{deg} deg: x {x} below surface"
+                );
+                assert!(
+                    !in_ground(&t, [x, h + 0.001]),
+                    "{deg} deg: x {x} above surface"
+                );
+            }
+        }
+    }
+}
