@@ -85,6 +85,30 @@ fn check_reports_every_error_in_one_run() {
 }
 
 #[test]
+fn fmt_keeps_every_comment_or_leaves_the_file_alone() {
+    let dir = tmp();
+    let src = "network t\nparams p : lif {\n  C = 10 nF  // membrane\n  // the leak\n  g_leak = 1 uS\n  E_rest = -60 mV  V_reset = -60 mV  V_th = -50 mV  t_ref = 2 ms\n  // end of p\n}\ninstance h = m(g = 1 uS,  // strong\n  d = 2 nA)\n";
+    let f = write(dir.path(), "c.snn", src);
+    assert_eq!(code(&spinal(&["fmt", &f])), 0);
+    let out = std::fs::read_to_string(&f).expect("read");
+    for c in ["// membrane", "// the leak", "// end of p", "// strong"] {
+        assert!(out.contains(c), "{c} lost:\n{out}");
+    }
+    assert!(
+        out.contains("  g_leak = 1 uS\n  E_rest"),
+        "one parameter per line:\n{out}"
+    );
+    // A comment inside a value has no place in the tree: fmt refuses, and writes nothing.
+    let inside = "network t\nneuron a : lif { I = tune(1 nA, /* why */ 0 nA .. 2 nA) }\n";
+    let g = write(dir.path(), "v.snn", inside);
+    let res = spinal(&["fmt", &g]);
+    assert_eq!(code(&res), 1);
+    let err = String::from_utf8_lossy(&res.stderr);
+    assert!(err.contains("E0013") && err.contains("v.snn:2:"), "{err}");
+    assert_eq!(std::fs::read_to_string(&g).expect("read"), inside);
+}
+
+#[test]
 fn fmt_check_and_rewrite() {
     let dir = tmp();
     let canonical = std::fs::read_to_string(root().join("networks/half_center.snn")).expect("read");

@@ -1,7 +1,8 @@
 //! `spinal fmt FILE... [--check]`: canonical formatting, idempotent.
 
 use super::{report_diagnostics, write_atomic};
-use spinal_syntax::source::SourceMap;
+use spinal_syntax::diag::{Code, Diagnostic};
+use spinal_syntax::source::{SourceMap, Span};
 use std::path::PathBuf;
 
 /// Arguments of `spinal fmt`.
@@ -38,6 +39,26 @@ pub(crate) fn run(args: &Args) -> u8 {
         };
         let formatted = spinal_syntax::print(&ast);
         if formatted == text {
+            continue;
+        }
+        let lost = spinal_syntax::comments::dropped(&text, &formatted);
+        if !lost.is_empty() {
+            let diags: Vec<Diagnostic> = lost
+                .iter()
+                .map(|c| {
+                    Diagnostic::new(
+                        Code::FMT_WOULD_DROP,
+                        Span::new(file, c.start, c.end),
+                        "formatting would drop this comment",
+                    )
+                    .with_label("inside a value or an empty list")
+                    .with_help(
+                        "move it to its own line before the declaration; the file was not changed",
+                    )
+                })
+                .collect();
+            report_diagnostics(&diags, &sources);
+            code = code.max(1);
             continue;
         }
         if args.check {

@@ -23,9 +23,9 @@ use std::f64::consts::PI;
 
 use spinal_syntax::ast::{
     self, Arrow, ArrowKind, Ast, BodyDecl, BodyMember, BodyMemberKind, Ident, Item, ItemKind,
-    MotorBinding, NeuronDecl, NumberLit, Param, ParamsDecl, Path, QuantityLit, Segment,
-    SenseBinding, SensorKind, SimDecl, Stp, StpKind, SynapseDecl, Transfer, TransferKind, Value,
-    ValueKind,
+    MotorBinding, NeuronDecl, NumberLit, Param, ParamTrivia, ParamsDecl, Path, QuantityLit,
+    Segment, SenseBinding, SensorKind, SimDecl, Stp, StpKind, SynapseDecl, Transfer, TransferKind,
+    Value, ValueKind,
 };
 use spinal_syntax::source::{FileId, Span};
 
@@ -440,6 +440,7 @@ fn param(name: &str, value: Value) -> Param {
         name: ident(name),
         value,
         span: Span::default(),
+        trivia: ParamTrivia::default(),
     }
 }
 

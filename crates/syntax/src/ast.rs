@@ -9,8 +9,10 @@
 //! - Quantities keep the text as written (for printing) *and* the value in SI units with its
 //!   dimension (for lowering): [`QuantityLit`].
 //! - Comments are trivia: leading comment lines and one end-of-line comment per item are
-//!   kept in [`Trivia`] so that the formatter keeps them; comments elsewhere (inside a
-//!   parameter list, say) are dropped by the formatter.
+//!   kept in [`Trivia`], and those inside a parameter or argument list in [`ParamTrivia`],
+//!   so that the formatter keeps them. The only comments it cannot keep are those inside an
+//!   empty list or inside a value (`tune(1 uS, /* here */ …)`); `spinal fmt` refuses to
+//!   drop them.
 //!
 //! Which items may appear where (the parser enforces it): at the top level every
 //! [`ItemKind`]; inside a `module` or `for` body only [`ItemKind::Neuron`],
@@ -601,6 +603,28 @@ pub struct Param {
     pub value: Value,
     /// The whole assignment.
     pub span: Span,
+    /// Comments around it inside its list.
+    #[serde(skip_serializing_if = "ParamTrivia::is_empty")]
+    pub trivia: ParamTrivia,
+}
+
+/// Comments around one parameter of a `{ … }` or `( … )` list.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize)]
+pub struct ParamTrivia {
+    /// Lines before it (as [`Trivia::leading`]).
+    pub leading: Vec<String>,
+    /// A comment on the same line after it.
+    pub trailing: Option<String>,
+    /// Lines after it, before the list closes (only on the last parameter).
+    pub after: Vec<String>,
+}
+
+impl ParamTrivia {
+    /// No comments at all.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.leading.is_empty() && self.trailing.is_none() && self.after.is_empty()
+    }
 }
 
 /// A parameter value with its span.

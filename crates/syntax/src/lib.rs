@@ -9,6 +9,7 @@
 //! | diagnostics → text | [`diag::render`] | `FILE:LINE:COL: error[E0xx]: message` + excerpt |
 
 pub mod ast;
+pub mod comments;
 pub mod diag;
 mod erase;
 mod load;

@@ -743,17 +743,43 @@ impl<'t> Builder<'t> {
     }
 
     fn param_block(&mut self, p: Pair<'_, Rule>) -> Vec<Param> {
-        p.into_inner()
-            .filter(|q| q.as_rule() == Rule::param)
-            .map(|q| self.param(q))
-            .collect()
+        self.param_list(p)
     }
 
     fn arg_list(&mut self, p: Pair<'_, Rule>) -> Vec<Param> {
-        p.into_inner()
+        self.param_list(p)
+    }
+
+    /// The parameters of a `{ … }` or `( … )` list, with the comments between them.
+    fn param_list(&mut self, p: Pair<'_, Rule>) -> Vec<Param> {
+        let span = p.as_span();
+        let (start, end) = (span.start() + 1, span.end().saturating_sub(1));
+        let mut params: Vec<Param> = p
+            .into_inner()
             .filter(|q| q.as_rule() == Rule::param)
             .map(|q| self.param(q))
-            .collect()
+            .collect();
+        let mut cursor = start;
+        for i in 0..params.len() {
+            let (trailing, leading) =
+                self.gap_trivia(cursor, params[i].span.start as usize, i == 0);
+            if let (Some(t), Some(prev)) = (trailing, i.checked_sub(1)) {
+                params[prev].trivia.trailing = Some(t);
+            }
+            params[i].trivia.leading = leading;
+            cursor = params[i].span.end as usize;
+        }
+        if let Some(last) = params.last_mut() {
+            let (trailing, mut rest) = self.gap_trivia(cursor, end.max(cursor), false);
+            if trailing.is_some() {
+                last.trivia.trailing = trailing;
+            }
+            while rest.last().is_some_and(String::is_empty) {
+                rest.pop();
+            }
+            last.trivia.after = rest;
+        }
+        params
     }
 
     fn param(&mut self, p: Pair<'_, Rule>) -> Param {
@@ -771,6 +797,7 @@ impl<'t> Builder<'t> {
             name: name.unwrap_or_else(|| Ident::new("", span)),
             value: value.unwrap_or_else(|| Value::new(ValueKind::Bool(false), span)),
             span,
+            trivia: ParamTrivia::default(),
         }
     }
 

@@ -66,6 +66,9 @@ impl Printer {
             ItemKind::Network(n) => self.line(depth, &format!("network {}", n.name)),
             ItemKind::Body(b) => match &b.interface {
                 None => self.line(depth, &format!("body {}", b.name.name)),
+                Some(members) if members.is_empty() => {
+                    self.line(depth, &format!("body {} {{}}", b.name.name));
+                }
                 Some(members) => {
                     self.line(depth, &format!("body {} {{", b.name.name));
                     for m in members {
@@ -209,14 +212,25 @@ impl Printer {
         }
         let parts: Vec<String> = params.iter().map(param).collect();
         let one = format!("{head} {{ {} }}", parts.join("  "));
-        if depth * INDENT.len() + one.len() <= WIDTH {
+        let quiet = params.iter().all(|p| p.trivia.is_empty());
+        if quiet && depth * INDENT.len() + one.len() <= WIDTH {
             self.line(depth, &one);
         } else {
             self.line(depth, &format!("{head} {{"));
-            for p in &parts {
-                self.line(depth + 1, p);
-            }
+            self.params(depth + 1, params, &parts, "");
             self.line(depth, "}");
+        }
+    }
+
+    /// One parameter per line, each with its comments; `sep` ends each parameter.
+    fn params(&mut self, depth: usize, params: &[Param], parts: &[String], sep: &str) {
+        for (p, text) in params.iter().zip(parts) {
+            self.comments(&p.trivia.leading, depth);
+            match &p.trivia.trailing {
+                Some(t) => self.line(depth, &format!("{text}{sep}  {t}")),
+                None => self.line(depth, &format!("{text}{sep}")),
+            }
+            self.comments(&p.trivia.after, depth);
         }
     }
 
@@ -224,13 +238,12 @@ impl Printer {
     fn call(&mut self, depth: usize, head: &str, args: &[Param]) {
         let parts: Vec<String> = args.iter().map(param).collect();
         let one = format!("{head}({})", parts.join(", "));
-        if depth * INDENT.len() + one.len() <= WIDTH || parts.is_empty() {
+        let quiet = args.iter().all(|p| p.trivia.is_empty());
+        if (quiet && depth * INDENT.len() + one.len() <= WIDTH) || parts.is_empty() {
             self.line(depth, &one);
         } else {
             self.line(depth, &format!("{head}("));
-            for p in &parts {
-                self.line(depth + 1, &format!("{p},"));
-            }
+            self.params(depth + 1, args, &parts, ",");
             self.line(depth, ")");
         }
     }
