@@ -199,7 +199,8 @@ def controller_size(tmp, reps, steps):
     peernet.export_net(n, k, SEED, d, conductance=False)
     nin, nout = 6, 12
     # spinal's CPU time comes from /proc/thread-self/schedstat, which advances in scheduler
-    # ticks (a few ms): spinal runs 10× the steps NEST does, so that a run is ≥ 0.1 s of CPU.
+    # ticks (a few ms): spinal runs 10× the steps NEST does, so that a run is ≥ 0.1 s of CPU
+    # (10⁶ steps: at ~0.16 µs per step, 2×10⁵ steps were only ~30 ms).
     # PyNEST's per-call cost makes its loop with inputs/outputs ~100× slower per step again:
     # fewer steps there keep the run short (per-step figures are what is compared).
     io_steps = max(steps // 100, 100)
@@ -371,6 +372,7 @@ def markdown(results):
     if results.get("skipped"):
         L.append("Not run: " + "; ".join(results["skipped"]) + ".\n")
     L.append(crosscheck_markdown())
+    L.append(history_markdown())
     return "\n".join(L)
 
 
@@ -394,12 +396,20 @@ def crosscheck_markdown():
     return "\n".join(L)
 
 
+def history_markdown():
+    """Earlier recorded runs (history.md, kept by hand), appended after the current tables."""
+    f = HERE / "history.md"
+    return f.read_text().rstrip() + "\n" if f.exists() else ""
+
+
 SECTIONS = ("controller", "t10k", "t10k_cond", "t100k", "t1m")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--reps", type=int, default=3, help="repetitions (≥ 3 for medians)")
+    ap.add_argument("--reps-large", type=int, default=1,
+                    help="repetitions of the 100k section (default 1: it is long)")
     ap.add_argument("--quick", action="store_true",
                     help="small sizes, to check the pipeline (results not written)")
     ap.add_argument("--sections", default="controller,t10k,t100k,t1m",
@@ -440,10 +450,10 @@ def main():
             (a.out / "RESULTS.md").write_text(markdown(results) + "\n")
 
     plan = {
-        "controller": lambda t: controller_size(t, a.reps, 200000),
+        "controller": lambda t: controller_size(t, a.reps, 1000000),
         "t10k": lambda t: throughput(t, 10000, 100, 2.0, a.reps, False, all4),
         "t10k_cond": lambda t: throughput(t, 10000, 100, 2.0, a.reps, True, all4),
-        "t100k": lambda t: throughput(t, 100000, 100, 0.5, 1, False, all4),
+        "t100k": lambda t: throughput(t, 100000, 100, 0.5, a.reps_large, False, all4),
         "t1m": lambda t: throughput(t, 1000000, 100, 0.05, 1, False, ["spinal"]),
     }
     if a.quick:
