@@ -333,6 +333,14 @@ impl Biped {
             .iter()
             .filter_map(|l| multibody_joints.rigid_body_link(l.toe).map(|id| id.id))
             .collect();
+        // Multibody link of each leg segment (thigh, shank, heel, toe), for the launch rates.
+        let leg_links: Vec<[Option<usize>; 4]> = legs
+            .iter()
+            .map(|l| {
+                [l.thigh, l.shank, l.heel, l.toe]
+                    .map(|b| multibody_joints.rigid_body_link(b).map(|id| id.id))
+            })
+            .collect();
         let launch_links: Vec<(usize, f64)> = {
             let mut v = Vec::new();
             for (leg, a) in legs.iter().zip([&cfg.launch.left, &cfg.launch.right]) {
@@ -401,12 +409,27 @@ impl Biped {
                 })?;
             mb.forward_kinematics(&bodies, true);
             mb.update_rigid_bodies(&mut bodies, true);
-            // Forward velocity: the free root's x velocity; with zero joint velocities every
-            // link moves with it.
-            mb.generalized_velocity_mut()[0] = cfg.launch.forward_velocity as Real;
-        }
-        for &b in &robot_bodies {
-            bodies[b].set_linvel(V2::new(cfg.launch.forward_velocity as Real, 0.0), true);
+            // Launch velocities: a walker mid-stride, not a body sliding on its feet (see
+            // `launch_motion`).
+            let motion = launch_motion(&cfg.launch, &bodies, pelvis, &legs);
+            let mut rates = Vec::new();
+            for (links, leg_rates) in leg_links.iter().zip(&motion.joint_rates) {
+                for (li, rate) in links.iter().zip(leg_rates) {
+                    if let Some(l) = li.and_then(|li| mb.link(li)) {
+                        rates.push((l.assembly_id(), *rate));
+                    }
+                }
+            }
+            let mut gv = mb.generalized_velocity_mut();
+            gv[0] = motion.pelvis[0] as Real;
+            gv[1] = motion.pelvis[1] as Real;
+            for (dof, rate) in rates {
+                gv[dof] = rate as Real;
+            }
+            for (b, (lin, ang)) in &motion.bodies {
+                bodies[*b].set_linvel(V2::new(lin[0] as Real, lin[1] as Real), true);
+                bodies[*b].set_angvel(*ang as Real, true);
+            }
         }
 
         let segment = |leg: &Leg, name: &str| -> RigidBodyHandle {
@@ -808,6 +831,79 @@ fn ground_colliders(terrain: &Terrain) -> Vec<ColliderBuilder> {
     }
 }
 
+/// Velocities at launch.
+struct LaunchMotion {
+    /// Pelvis (hip axis) velocity, m/s.
+    pelvis: [f64; 2],
+    /// Per leg, rapier joint rates (hip, knee, ankle, toe), rad/s.
+    joint_rates: [[f64; 4]; 2],
+    /// Every robot body's linear (of its centre of mass) and angular velocity.
+    bodies: Vec<(RigidBodyHandle, ([f64; 2], f64))>,
+}
+
+/// Launch velocities of a walker mid-stride moving at `forward_velocity`. The rear leg (the
+/// one more extended at the hip) is the stance leg: it and its heel turn as one inverted
+/// pendulum about the heel–toe hinge, whose toe block rests on the ground, so the hip moves
+/// forward at `forward_velocity` (and down, past mid-stance). The front leg turns about the
+/// hip so that its ankle has no forward velocity: the swing leg's retraction before heel
+/// strike. A launch in which every segment translates with the pelvis would slide both feet
+/// over the ground and lose most of the speed to friction at the first contact.
+fn launch_motion(
+    launch: &crate::config::LaunchConfig,
+    bodies: &RigidBodySet,
+    pelvis: RigidBodyHandle,
+    legs: &[Leg],
+) -> LaunchMotion {
+    let v = launch.forward_velocity;
+    let at = |b: RigidBodyHandle| {
+        let t = bodies[b].translation();
+        [t.x as f64, t.y as f64]
+    };
+    let com = |b: RigidBodyHandle| {
+        let c = bodies[b].center_of_mass();
+        [c.x as f64, c.y as f64]
+    };
+    // Velocity of point p on a body turning at w about a point moving at v0 through q.
+    let turn = |v0: [f64; 2], w: f64, q: [f64; 2], p: [f64; 2]| {
+        [v0[0] - w * (p[1] - q[1]), v0[1] + w * (p[0] - q[0])]
+    };
+    let hip = at(pelvis);
+    let rear = usize::from(launch.right.hip_deg < launch.left.hip_deg);
+    let front = 1 - rear;
+    let mut m = LaunchMotion {
+        pelvis: [v, 0.0],
+        joint_rates: [[0.0; 4]; 2],
+        bodies: vec![(pelvis, ([v, 0.0], 0.0))],
+    };
+    if v == 0.0 || legs.len() != 2 {
+        for leg in legs {
+            for b in [leg.thigh, leg.shank, leg.heel, leg.toe] {
+                m.bodies.push((b, ([v, 0.0], 0.0)));
+            }
+        }
+        return m;
+    }
+    let hinge = at(legs[rear].toe);
+    let w = -v / (hip[1] - hinge[1]);
+    m.pelvis = turn([0.0, 0.0], w, hinge, hip);
+    m.joint_rates[rear] = [w, 0.0, 0.0, -w];
+    let l = &legs[rear];
+    for b in [l.thigh, l.shank, l.heel] {
+        m.bodies.push((b, (turn([0.0, 0.0], w, hinge, com(b)), w)));
+    }
+    m.bodies.push((l.toe, ([0.0, 0.0], 0.0)));
+    let f = &legs[front];
+    let ankle = at(f.heel);
+    let wf = m.pelvis[0] / (ankle[1] - hip[1]);
+    m.joint_rates[front] = [wf, 0.0, 0.0, 0.0];
+    for b in [f.thigh, f.shank, f.heel, f.toe] {
+        m.bodies.push((b, (turn(m.pelvis, wf, hip, com(b)), wf)));
+    }
+    // The pelvis's centre of mass is on the hip axis only by default: move it with the hip.
+    m.bodies[0] = (pelvis, (turn(m.pelvis, 0.0, hip, com(pelvis)), 0.0));
+    m
+}
+
 fn launch_rapier_angle(a: &LegAngles, joint: usize) -> f64 {
     let clinical = [a.hip_deg, a.knee_deg, a.ankle_deg, a.toe_deg][joint].to_radians();
     CLINICAL_SIGN[joint] * clinical
@@ -855,5 +951,26 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn launch_is_mid_stride_with_the_rear_toe_at_rest_and_the_front_foot_retracting() {
+        let cfg = BodyConfig::default();
+        let b = Biped::new(&cfg, &Terrain::flat()).unwrap();
+        let v = cfg.launch.forward_velocity;
+        let (_, _, _, vx) = b.pelvis();
+        assert!((vx - v).abs() < 1e-5, "{vx}");
+        // The default launch has the right leg behind: its toe block does not move.
+        let (rear, front) = (&b.legs[1], &b.legs[0]);
+        let toe = &b.bodies[rear.toe];
+        assert!(toe.linvel().length() < 1e-5 && toe.angvel().abs() < 1e-5);
+        let hinge = toe.translation();
+        let at_hinge = b.bodies[rear.heel].velocity_at_point(hinge);
+        assert!(at_hinge.length() < 1e-4, "{at_hinge:?}");
+        // The front ankle has no forward velocity; the hip moves forward and down.
+        let ankle = b.bodies[front.heel].translation();
+        let va = b.bodies[front.heel].velocity_at_point(ankle);
+        assert!(va.x.abs() < 1e-4, "{va:?}");
+        assert!(b.bodies[b.pelvis].linvel().y < 0.0);
     }
 }

@@ -191,7 +191,8 @@ pub struct FallConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LaunchConfig {
-    /// Initial forward velocity of every segment, m/s.
+    /// Initial forward velocity of the hip axis, m/s (the segments move as a walker
+    /// mid-stride: see `networks/biped.body.toml`).
     pub forward_velocity: f64,
     /// Pelvis pitch, degrees, counter-clockwise (nose up when walking to +x) positive.
     pub pelvis_pitch_deg: f64,
