@@ -267,3 +267,41 @@ fn unknown_input_is_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn run_cuts_named_afferents_and_refuses_unknown_ones() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("cut");
+    let o = spinal(&[
+        "run",
+        "networks/biped.snn",
+        "--duration",
+        "0.5",
+        "--cut",
+        "heel_contact,toe_contact[R]",
+        "--out",
+        out.to_str().expect("utf-8 temp path"),
+        "--quiet",
+    ]);
+    assert!(matches!(o.status.code(), Some(0 | 3)), "{}", stderr(&o));
+    let summary = std::fs::read_to_string(out.join("summary.json")).expect("summary.json");
+    assert!(
+        summary.contains(
+            "afferents cut (deliver 0): heel_contact[L], heel_contact[R], toe_contact[R]"
+        ),
+        "{summary}"
+    );
+    let bad = spinal(&[
+        "run",
+        "networks/biped.snn",
+        "--cut",
+        "elbow_angle",
+        "--quiet",
+    ]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(
+        stderr(&bad).contains("--cut elbow_angle: no such sensor"),
+        "{}",
+        stderr(&bad)
+    );
+}

@@ -6,9 +6,9 @@ use crate::report::{
     parse_gait_reference, write_run_report, GaitCycle, LegAngles, Line, PotentialPanel, RunData,
     VoltageRow,
 };
-use crate::sim::{ClosedLoop, GaitReference, RunOptions, Summary, Wiring};
+use crate::sim::{ClosedLoop, GaitReference, Lesion, RunOptions, Summary, Wiring};
 use crate::Front;
-use spinal_body::{BodyConfig, Terrain};
+use spinal_body::{BodyConfig, SensorId, Side, Terrain};
 use spinal_kernel::NeuronId;
 use std::path::{Path, PathBuf};
 
@@ -32,9 +32,39 @@ pub(crate) struct Args {
     /// The human gait reference (folder or CSV); default: $SPINAL_GAIT_REFERENCE or ../shared/gait-reference.
     #[arg(long)]
     gait_reference: Option<PathBuf>,
+    /// Afferents to cut (they deliver 0 to the network), comma-separated: a sensor
+    /// (`heel_contact[L]`) or a quantity for both sides (`heel_contact,toe_contact`).
+    #[arg(long, value_delimiter = ',')]
+    cut: Vec<String>,
     /// Do not show a progress bar.
     #[arg(long)]
     quiet: bool,
+}
+
+/// The sensors that `--cut` names; an error names a word that is no sensor.
+fn cut_sensors(names: &[String]) -> Result<Vec<SensorId>, String> {
+    let mut out = Vec::new();
+    for n in names {
+        let n = n.trim();
+        let ids: Vec<SensorId> = match SensorId::from_name(n) {
+            Some(id) => vec![id],
+            None => Side::BOTH
+                .iter()
+                .filter_map(|&side| SensorId::of(n, side))
+                .collect(),
+        };
+        if ids.is_empty() {
+            return Err(format!(
+                "--cut {n}: no such sensor (e.g. `heel_contact`, `toe_contact[R]`, `hip_angle`)"
+            ));
+        }
+        for id in ids {
+            if !out.contains(&id) {
+                out.push(id);
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// A network file compiled for the closed loop.
@@ -152,8 +182,19 @@ fn run_inner(a: &Args) -> Result<u8, String> {
             "--duration {duration}: must be a positive number of seconds, at most 3600"
         ));
     }
+    let cut = cut_sensors(&a.cut)?;
+    let cut_note = (!cut.is_empty()).then(|| {
+        let names: Vec<String> = cut.iter().map(|s| s.name()).collect();
+        format!("afferents cut (deliver 0): {}", names.join(", "))
+    });
     let mut lp = ClosedLoop::new(&p.compiled.spec, p.wiring.clone(), &body, &terrain)
         .map_err(|e| format!("{}: {e}", a.file.display()))?;
+    if !cut.is_empty() {
+        lp.set_lesion(Lesion {
+            cut_sensors: cut,
+            silence_motors: false,
+        });
+    }
     let opts = RunOptions {
         duration,
         probes: probes(&p.compiled.neuron_names),
@@ -182,7 +223,7 @@ fn run_inner(a: &Args) -> Result<u8, String> {
         Some(p) => GaitReference::load(p).map_err(|e| e.to_string()),
         None => Err("not found: give --gait-reference or set SPINAL_GAIT_REFERENCE".to_string()),
     };
-    let (summary, _metrics) = Summary::new(
+    let (mut summary, _metrics) = Summary::new(
         &out,
         duration,
         terrain.to_string(),
@@ -190,6 +231,7 @@ fn run_inner(a: &Args) -> Result<u8, String> {
         Some(p.canon.hash.clone()),
         reference.as_ref().map_err(Clone::clone),
     );
+    summary.notes.extend(cut_note);
     let json = summary.to_json();
     crate::cli::write_atomic(&a.out.join("trace.csv"), out.trace.to_csv().as_bytes())?;
     crate::cli::write_atomic(&a.out.join("summary.json"), json.as_bytes())?;
