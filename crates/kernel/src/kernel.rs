@@ -83,6 +83,10 @@ pub struct Kernel {
     /// Plain mode: every neuron has the same θ0, g_leak and dt/C (so the same 1/g_leak and
     /// leak decay): the pass reads them once instead of streaming them.
     pub(crate) shared_params: bool,
+    /// Plain mode, `leak_only` and `shared_params`, with one synapse class, a current class
+    /// without voltage dependence whose targets are in every block: the pass takes
+    /// `membrane_one_current`.
+    pub(crate) one_current: bool,
     // Inputs.
     pub(crate) in_neuron: Vec<u32>,
     pub(crate) in_transfer: Vec<Transfer>,
@@ -239,6 +243,13 @@ impl Kernel {
             .iter()
             .all(|a| same(a));
         let leak_only = extra.is_empty() && cls.cg.iter().all(|&g| g == 0.0);
+        let one_current = plain
+            && leak_only
+            && shared_params
+            && nk == 1
+            && cls.cg[0] == 0.0
+            && cls.vd_max[0] == 0.0
+            && class_live.iter().all(|&l| l);
         let mut kernel = Kernel {
             dt,
             seed: spec.seed,
@@ -262,6 +273,7 @@ impl Kernel {
             uniform_lif,
             class_live,
             shared_params,
+            one_current,
             plain: plain_csr,
             stp,
             rings,

@@ -237,8 +237,8 @@ impl Sender<'_> {
     }
 
     /// Sends plain synapse word `word` (whose weight is in the table) to arrive `d ≥ 1`
-    /// steps from now.
-    #[inline(always)]
+    /// steps from now (one synapse of [`Sender::send_row`]).
+    #[cfg(test)]
     pub(crate) fn push_word(&mut self, word: u64, d: usize) {
         let slot = self.slot(d);
         let l = self.w_len[slot];
@@ -248,6 +248,34 @@ impl Sender<'_> {
         } else {
             let w = self.weights[csr::weight_index(word)];
             self.spill(slot, csr::target(word), w);
+        }
+    }
+
+    /// Sends every synapse of `row` (plain table words whose weights are in the table):
+    /// delay 0 straight into `pool`, the others as [`Sender::push_word`], in row order. Not
+    /// inlined: in a function of its own, the loop keeps the lists and their lengths in
+    /// registers.
+    #[inline(never)]
+    pub(crate) fn send_row(&mut self, row: &[u64], pool: &mut [f64]) {
+        let (cur, slots, cap, weights) = (self.cur, self.slots, self.w_cap, self.weights);
+        for &w in row {
+            let d = csr::delay(w);
+            if d == 0 {
+                pool[csr::target(w) as usize] += weights[csr::weight_index(w)];
+                continue;
+            }
+            let slot = if cur + d >= slots {
+                cur + d - slots
+            } else {
+                cur + d
+            };
+            let l = self.w_len[slot];
+            if l < cap {
+                self.words[slot * cap + l] = w;
+                self.w_len[slot] = l + 1;
+            } else {
+                self.spill(slot, csr::target(w), weights[csr::weight_index(w)]);
+            }
         }
     }
 

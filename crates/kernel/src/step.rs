@@ -49,8 +49,7 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
     let pl = &k.plain;
     let mut tx = k.rings.sender(&pl.weights);
     let pool = &mut k.pool[..];
-    let (p_off, p_syn, p_weights, p_weight) =
-        (&pl.off[..], &pl.syn[..], &pl.weights[..], &pl.weight[..]);
+    let (p_off, p_syn, p_weight) = (&pl.off[..], &pl.syn[..], &pl.weight[..]);
     let st = &mut k.stp;
     let (s_off, s_target, s_weight, s_delay, s_class, s_x) = (
         &st.off[..],
@@ -68,14 +67,7 @@ pub(crate) fn step(k: &mut Kernel) -> Option<(u32, f64)> {
             let pre = pre as usize;
             let row = p_off[pre]..p_off[pre + 1];
             if p_weight.is_empty() {
-                for &w in &p_syn[row] {
-                    let d = csr::delay(w);
-                    if d == 0 {
-                        pool[csr::target(w) as usize] += p_weights[csr::weight_index(w)];
-                    } else {
-                        tx.push_word(w, d);
-                    }
-                }
+                tx.send_row(&p_syn[row], pool);
             } else {
                 for (&w, &amp) in p_syn[row.clone()].iter().zip(&p_weight[row]) {
                     let d = csr::delay(w);
@@ -314,6 +306,13 @@ struct Plain<'a> {
 /// `refractory`, then get `v_reset`. The results are those of the one-neuron-at-a-time order
 /// of events in the crate docs (and of [`membrane_general`]), bit for bit.
 fn membrane_plain(k: &mut Kernel) -> Option<(u32, f64)> {
+    if k.one_current {
+        return if k.uniform_lif {
+            membrane_one_current::<true>(k)
+        } else {
+            membrane_one_current::<false>(k)
+        };
+    }
     match (k.leak_only, k.uniform_lif, k.shared_params) {
         (true, true, true) => membrane_blocks::<true, true, true>(k),
         (true, true, false) => membrane_blocks::<true, true, false>(k),
@@ -326,14 +325,13 @@ fn membrane_plain(k: &mut Kernel) -> Option<(u32, f64)> {
     }
 }
 
+/// The state of the plain pass over `k`.
 #[inline(always)]
-fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool, const SHARED: bool>(
-    k: &mut Kernel,
-) -> Option<(u32, f64)> {
+fn plain_state(k: &mut Kernel) -> (Plain<'_>, &mut Vec<u32>) {
     let n = k.n;
     let p = &k.p;
     let extra = !k.extra.is_empty();
-    let mut s = Plain {
+    let s = Plain {
         n,
         t: k.steps,
         v: &mut k.v[..n],
@@ -357,6 +355,15 @@ fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool, const SHARED: boo
         spike_v: &mut k.spike_v,
         diverged: None,
     };
+    (s, &mut k.refractory)
+}
+
+#[inline(always)]
+fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool, const SHARED: bool>(
+    k: &mut Kernel,
+) -> Option<(u32, f64)> {
+    let (mut s, refr) = plain_state(k);
+    let n = s.n;
     let full = n / BLOCK * BLOCK;
     for base in (0..full).step_by(BLOCK) {
         block::<BLOCK, LEAK_ONLY, UNIFORM, SHARED>(&mut s, base);
@@ -364,12 +371,57 @@ fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool, const SHARED: boo
     for base in full..n {
         block::<1, LEAK_ONLY, UNIFORM, SHARED>(&mut s, base);
     }
+    hold_refractory::<UNIFORM>(s, refr)
+}
 
-    // Refractory neurons with reset are held at v_reset; those still refractory in the next
-    // step stay listed, and this step's spikes with a refractory period join them.
+/// The plain pass where only the leak conducts, every neuron has the same parameters, and
+/// one current class reaches every block (`Kernel::one_current`): [`block`] with its class
+/// loop, its per-block tests and its parameter reads hoisted out of the loop. The same
+/// operations in the same order, so the same results bit for bit.
+#[inline(always)]
+fn membrane_one_current<const UNIFORM: bool>(k: &mut Kernel) -> Option<(u32, f64)> {
+    let (mut s, refr) = plain_state(k);
+    let n = s.n;
+    let full = n / BLOCK * BLOCK;
+    let (th, ig, dl, decay) = (s.theta[0], s.inv_g_leak[0], s.d_leak[0], s.cls.decay[0]);
+    for base in (0..full).step_by(BLOCK) {
+        let r = base..base + BLOCK;
+        let vb: &mut [f64; BLOCK] = (&mut s.v[r.clone()]).try_into().expect("block");
+        let pc: &mut [f64; BLOCK] = (&mut s.pool[r.clone()]).try_into().expect("block");
+        let jb: &[f64; BLOCK] = s.j_base[r.clone()].try_into().expect("block");
+        // Loaded into locals before anything is stored, so that the block vectorises (the
+        // slices could alias as far as the compiler knows).
+        let (g, jb, v0) = (*pc, *jb, *vb);
+        let mut v1 = [0.0f64; BLOCK];
+        let mut hit = false;
+        for j in 0..BLOCK {
+            let v_inf = (jb[j] + g[j]) * ig;
+            v1[j] = v_inf + (v0[j] - v_inf) * dl;
+            hit |= (v1[j] >= th) | bad(v1[j]);
+        }
+        *pc = g.map(|g| g * decay);
+        *vb = v1;
+        if hit {
+            for i in r {
+                if (s.v[i] >= th) | bad(s.v[i]) {
+                    careful::<UNIFORM>(&mut s, i);
+                }
+            }
+        }
+    }
+    for base in full..n {
+        block::<1, true, UNIFORM, true>(&mut s, base);
+    }
+    hold_refractory::<UNIFORM>(s, refr)
+}
+
+/// End of the plain pass: refractory neurons with reset are held at v_reset; those still
+/// refractory in the next step stay listed, and this step's spikes with a refractory period
+/// join them.
+#[inline(always)]
+fn hold_refractory<const UNIFORM: bool>(s: Plain<'_>, refr: &mut Vec<u32>) -> Option<(u32, f64)> {
     let (t, v, until, v_reset, flags, ref_steps) =
         (s.t, s.v, s.until, s.v_reset, s.flags, s.ref_steps);
-    let refr = &mut k.refractory;
     let mut held = None;
     for &i in refr.iter() {
         let i = i as usize;

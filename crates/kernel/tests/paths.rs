@@ -89,6 +89,24 @@ fn conductance_network_with_mixed_neurons() {
 }
 
 #[test]
+fn current_network_with_mixed_neurons() {
+    // Shared parameters, but not every neuron spikes with reset.
+    let mut spec = random_network(301, 30, 6);
+    for (i, n) in spec.neurons.iter_mut().enumerate() {
+        match i % 5 {
+            1 => {
+                n.reset = false;
+                n.v_peak = 20e-3;
+            }
+            2 => n.spiking = false,
+            3 => n.t_ref = 0.0,
+            _ => {}
+        }
+    }
+    assert!(same(&spec, 3_000) > 300);
+}
+
+#[test]
 fn current_network_heterogeneous() {
     let mut spec = random_network(300, 30, 8);
     for n in spec.neurons.iter_mut().step_by(5) {
