@@ -384,6 +384,7 @@ fn membrane_one_current<const UNIFORM: bool>(k: &mut Kernel) -> Option<(u32, f64
     let n = s.n;
     let full = n / BLOCK * BLOCK;
     let (th, ig, dl, decay) = (s.theta[0], s.inv_g_leak[0], s.d_leak[0], s.cls.decay[0]);
+    let th_lo = th.min(1.0);
     for base in (0..full).step_by(BLOCK) {
         let r = base..base + BLOCK;
         let vb: &mut [f64; BLOCK] = (&mut s.v[r.clone()]).try_into().expect("block");
@@ -393,12 +394,15 @@ fn membrane_one_current<const UNIFORM: bool>(k: &mut Kernel) -> Option<(u32, f64
         // slices could alias as far as the compiler knows).
         let (g, jb, v0) = (*pc, *jb, *vb);
         let mut v1 = [0.0f64; BLOCK];
-        let mut hit = false;
+        let mut out = [0u64; BLOCK];
         for j in 0..BLOCK {
             let v_inf = (jb[j] + g[j]) * ig;
             v1[j] = v_inf + (v0[j] - v_inf) * dl;
-            hit |= (v1[j] >= th) | bad(v1[j]);
+            // At or above min(θ, 1 V), below −1 V, or NaN: a superset of the neurons the
+            // per-neuron path takes (it tests each again).
+            out[j] = u64::from(!((v1[j] < th_lo) & (v1[j] >= -1.0)));
         }
+        let hit = out.iter().fold(0, |a, &b| a | b) != 0;
         *pc = g.map(|g| g * decay);
         *vb = v1;
         if hit {
