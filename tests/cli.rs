@@ -275,3 +275,22 @@ fn import_exit_codes() {
     );
     assert_eq!(code(&spinal(&["import", "no/such.asim"])), 1);
 }
+
+#[test]
+fn tune_refuses_an_unknown_neuron_to_keep_alternating() {
+    let out = spinal(&[
+        "tune",
+        root()
+            .join("networks/biped.snn")
+            .to_str()
+            .expect("utf-8 path"),
+        "--alternate",
+        "rg[X],rg[R]",
+        "--generations",
+        "1",
+        "--quiet",
+    ]);
+    assert_eq!(code(&out), 1);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--alternate rg[X]: no such neuron"), "{err}");
+}

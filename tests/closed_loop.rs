@@ -1,7 +1,9 @@
 //! The closed loop on `networks/biped.snn`: lesions, determinism, entrainment, and the
 //! `spinal run` contract (files, exit codes, interface errors).
 
-use spinal::sim::{ClosedLoop, Lesion, Outcome, RunOptions, Summary, Wiring};
+use spinal::sim::{
+    alternates, fictive_spikes, ClosedLoop, Lesion, Outcome, RunOptions, Summary, Wiring,
+};
 use spinal_body::{BodyConfig, SensorId, Side, Terrain};
 use spinal_kernel::NeuronId;
 use std::path::{Path, PathBuf};
@@ -86,22 +88,6 @@ fn runs_are_deterministic() {
     assert_eq!(strip(sa), strip(sb));
 }
 
-/// Alternation of the rhythm generator: both stance neurons fire, in bursts that take turns.
-fn alternates(l: &[f64], r: &[f64]) -> bool {
-    if l.len() < 5 || r.len() < 5 {
-        return false;
-    }
-    let mut all: Vec<(f64, u8)> = l
-        .iter()
-        .map(|&t| (t, 0))
-        .chain(r.iter().map(|&t| (t, 1)))
-        .collect();
-    all.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let switches = all.windows(2).filter(|w| w[0].1 != w[1].1).count();
-    // Bursts (several spikes per turn), and at least two full cycles.
-    switches >= 4 && all.len() >= 4 * switches
-}
-
 fn rg_alternates(out: &Outcome) -> bool {
     alternates(&out.trace.probe_spikes[0], &out.trace.probe_spikes[1])
 }
@@ -124,18 +110,7 @@ fn fictive_rhythm_with_sensors_silent() {
     // must still alternate in bursts.
     let ck = biped_network();
     let (il, ir) = (probe(&ck, "rg[L]").1, probe(&ck, "rg[R]").1);
-    let mut k = spinal_kernel::Kernel::new(&ck.spec).unwrap();
-    let (mut l, mut r) = (Vec::new(), Vec::new());
-    for _ in 0..(4.0 / k.dt()).round() as usize {
-        k.step().unwrap();
-        for &s in k.spikes() {
-            if s == il {
-                l.push(k.time());
-            } else if s == ir {
-                r.push(k.time());
-            }
-        }
-    }
+    let (l, r) = fictive_spikes(&ck.spec, il, ir, 4.0).expect("the network runs alone");
     assert!(
         alternates(&l, &r),
         "fictive rhythm: rg[L] {} spikes, rg[R] {} spikes",

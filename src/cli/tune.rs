@@ -5,12 +5,15 @@
 //! comment recording the command, seed, evaluations and wall time.
 
 use super::run::{body_config, prepare};
-use crate::sim::{ClosedLoop, GaitMetrics, GaitReference, RunOptions, Summary};
+use crate::sim::{
+    alternates, fictive_spikes, ClosedLoop, GaitMetrics, GaitReference, RunOptions, Summary,
+};
 use crate::tune::cmaes::{default_population, Cmaes, CmaesState};
 use crate::tune::cost::Stages;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use spinal_body::{BodyConfig, Terrain};
+use spinal_kernel::NeuronId;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -52,6 +55,11 @@ pub(crate) struct Args {
     /// The human gait reference (folder or CSV) for the gait-shape stage.
     #[arg(long)]
     gait_reference: Option<PathBuf>,
+    /// Keep the fictive rhythm: two neurons (`rg[L],rg[R]`) that must alternate in bursts
+    /// over 4 s of the network alone, every input at 0; a candidate that breaks it gets
+    /// the worst cost without a rollout.
+    #[arg(long, value_delimiter = ',')]
+    alternate: Vec<String>,
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
@@ -94,7 +102,12 @@ struct Problem<'a> {
     body: BodyConfig,
     duration: f64,
     reference: Option<GaitReference>,
+    /// Neurons that must alternate with the afferents silent (`--alternate`).
+    alternate: Option<(NeuronId, NeuronId)>,
 }
+
+/// Seconds of the network alone in which `--alternate` looks for the rhythm.
+const FICTIVE_S: f64 = 4.0;
 
 impl Problem<'_> {
     fn si(&self, u: &[f64]) -> Vec<f64> {
@@ -118,6 +131,12 @@ impl Problem<'_> {
         let Ok(ck) = spinal_net::compile_with(self.checked, &self.si(u)) else {
             return worst;
         };
+        if let Some((a, b)) = self.alternate {
+            match fictive_spikes(&ck.spec, a, b, FICTIVE_S) {
+                Some((sa, sb)) if alternates(&sa, &sb) => {}
+                _ => return worst,
+            }
+        }
         let Ok(wiring) = crate::sim::Wiring::from_compiled(&ck) else {
             return worst;
         };
@@ -198,7 +217,25 @@ fn run_inner(a: &Args) -> Result<(), String> {
     if reference.is_none() {
         eprintln!("note: no gait reference found; the gait-shape stage scores only stance and knee timing");
     }
+    let alternate = match a.alternate.as_slice() {
+        [] => None,
+        [x, y] => {
+            let find = |n: &str| {
+                p.compiled
+                    .neuron_names
+                    .iter()
+                    .position(|m| m == n)
+                    .map(|i| NeuronId(i as u32))
+                    .ok_or_else(|| {
+                        format!("--alternate {n}: no such neuron in {}", a.file.display())
+                    })
+            };
+            Some((find(x)?, find(y)?))
+        }
+        _ => return Err("--alternate: give two neurons, e.g. `rg[L],rg[R]`".into()),
+    };
     let problem = Problem {
+        alternate,
         checked,
         lo: tun.iter().map(|t| t.lo).collect(),
         hi: tun.iter().map(|t| t.hi).collect(),

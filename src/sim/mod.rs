@@ -26,10 +26,12 @@
 
 mod coupling;
 mod gait;
+mod rhythm;
 mod summary;
 mod trace;
 
 pub use coupling::{ClosedLoop, Lesion, Outcome, RunOptions, SimError, Wiring};
 pub use gait::{GaitMetrics, GaitReference, ReferenceError};
+pub use rhythm::{alternates, fictive_spikes};
 pub use summary::Summary;
 pub use trace::Trace;
