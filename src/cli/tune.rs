@@ -117,31 +117,14 @@ impl Problem<'_> {
             .collect()
     }
 
-    /// Cost of one candidate on one terrain; a candidate that cannot be built or diverges
-    /// gets the worst cost of every stage.
-    fn rollout(&self, u: &[f64], terrain: &Terrain) -> f64 {
-        let worst = Stages {
-            survival: 1.0,
-            distance: 1.0,
-            speed: 1.0,
-            shape: 1.0,
-            effort: 1.0,
-        }
-        .cost();
-        let Ok(ck) = spinal_net::compile_with(self.checked, &self.si(u)) else {
-            return worst;
-        };
-        if let Some((a, b)) = self.alternate {
-            match fictive_spikes(&ck.spec, a, b, FICTIVE_S) {
-                Some((sa, sb)) if alternates(&sa, &sb) => {}
-                _ => return worst,
-            }
-        }
-        let Ok(wiring) = crate::sim::Wiring::from_compiled(&ck) else {
-            return worst;
+    /// Cost of one compiled candidate on one terrain; a loop that cannot be built or
+    /// diverges gets the worst cost of every stage.
+    fn rollout(&self, ck: &spinal_net::CompiledKernel, terrain: &Terrain) -> f64 {
+        let Ok(wiring) = crate::sim::Wiring::from_compiled(ck) else {
+            return WORST.cost();
         };
         let Ok(mut lp) = ClosedLoop::new(&ck.spec, wiring, &self.body, terrain) else {
-            return worst;
+            return WORST.cost();
         };
         let opts = RunOptions {
             duration: self.duration,
@@ -150,7 +133,7 @@ impl Problem<'_> {
             probes: Vec::new(),
         };
         let Ok(out) = lp.run(&opts, &mut |_| {}) else {
-            return worst;
+            return WORST.cost();
         };
         let (_, gait): (Summary, GaitMetrics) = Summary::new(
             &out,
@@ -163,14 +146,34 @@ impl Problem<'_> {
         Stages::of(&out, &gait, self.duration).cost()
     }
 
+    /// Mean cost over the terrains. The candidate is compiled, and its fictive rhythm
+    /// checked, once: neither depends on the terrain.
     fn cost(&self, u: &[f64]) -> f64 {
+        let Ok(ck) = spinal_net::compile_with(self.checked, &self.si(u)) else {
+            return WORST.cost();
+        };
+        if let Some((a, b)) = self.alternate {
+            match fictive_spikes(&ck.spec, a, b, FICTIVE_S) {
+                Some((sa, sb)) if alternates(&sa, &sb) => {}
+                _ => return WORST.cost(),
+            }
+        }
         self.terrains
             .iter()
-            .map(|t| self.rollout(u, t))
+            .map(|t| self.rollout(&ck, t))
             .sum::<f64>()
             / self.terrains.len() as f64
     }
 }
+
+/// The score of a candidate that cannot be built, breaks its rhythm or diverges.
+const WORST: Stages = Stages {
+    survival: 1.0,
+    distance: 1.0,
+    speed: 1.0,
+    shape: 1.0,
+    effort: 1.0,
+};
 
 fn run_inner(a: &Args) -> Result<(), String> {
     if !(a.duration.is_finite() && a.duration > 0.0 && a.duration <= 600.0) {

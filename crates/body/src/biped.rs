@@ -899,8 +899,8 @@ fn launch_motion(
     for b in [f.thigh, f.shank, f.heel, f.toe] {
         m.bodies.push((b, (turn(m.pelvis, wf, hip, com(b)), wf)));
     }
-    // The pelvis's centre of mass is on the hip axis only by default: move it with the hip.
-    m.bodies[0] = (pelvis, (turn(m.pelvis, 0.0, hip, com(pelvis)), 0.0));
+    // The pelvis does not turn, so every point of it moves with the hip axis.
+    m.bodies[0] = (pelvis, (m.pelvis, 0.0));
     m
 }
 

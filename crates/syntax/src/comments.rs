@@ -2,6 +2,8 @@
 //! printer keeps comments where the AST has trivia for them, and `spinal fmt` compares the
 //! comments of its output with those of its input before it writes anything.
 
+use std::collections::BTreeMap;
+
 /// One comment: its byte range in the text and its text (trailing blanks trimmed).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Comment {
@@ -58,15 +60,15 @@ pub fn comments(text: &str) -> Vec<Comment> {
 /// The comments of `original` that `formatted` does not have (as many times as written).
 #[must_use]
 pub fn dropped(original: &str, formatted: &str) -> Vec<Comment> {
-    let mut kept: Vec<String> = comments(formatted).into_iter().map(|c| c.text).collect();
-    kept.sort();
+    let mut kept: BTreeMap<String, usize> = BTreeMap::new();
+    for c in comments(formatted) {
+        *kept.entry(c.text).or_default() += 1;
+    }
     let mut lost = Vec::new();
     for c in comments(original) {
-        match kept.binary_search(&c.text) {
-            Ok(i) => {
-                kept.remove(i);
-            }
-            Err(_) => lost.push(c),
+        match kept.get_mut(&c.text) {
+            Some(n) if *n > 0 => *n -= 1,
+            _ => lost.push(c),
         }
     }
     lost

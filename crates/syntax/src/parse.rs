@@ -419,7 +419,7 @@ impl<'t> Builder<'t> {
                 let settings = p
                     .into_inner()
                     .find(|q| q.as_rule() == Rule::param_block)
-                    .map(|b| self.param_block(b))
+                    .map(|b| self.param_list(b))
                     .unwrap_or_default();
                 self.check_sim(&settings);
                 ItemKind::Sim(SimDecl { settings, span })
@@ -452,7 +452,7 @@ impl<'t> Builder<'t> {
                     match q.as_rule() {
                         Rule::ident if name.is_none() => name = Some(self.ident(q)),
                         Rule::ident => base = Some(self.ident(q)),
-                        Rule::param_block => params = self.param_block(q),
+                        Rule::param_block => params = self.param_list(q),
                         _ => {}
                     }
                 }
@@ -475,7 +475,7 @@ impl<'t> Builder<'t> {
                         Rule::ident if name.is_none() => name = Some(self.ident(q)),
                         Rule::ident => module = Some(self.ident(q)),
                         Rule::index => index = self.index(q),
-                        Rule::arg_list => args = self.arg_list(q),
+                        Rule::arg_list => args = self.param_list(q),
                         _ => {}
                     }
                 }
@@ -496,7 +496,7 @@ impl<'t> Builder<'t> {
                         Rule::ident if name.is_none() => name = Some(self.ident(q)),
                         Rule::ident => base = Some(self.ident(q)),
                         Rule::index => index = self.index(q),
-                        Rule::param_block => params = self.param_block(q),
+                        Rule::param_block => params = self.param_list(q),
                         _ => {}
                     }
                 }
@@ -545,7 +545,7 @@ impl<'t> Builder<'t> {
                         Rule::path => paths.push(self.path(q)),
                         Rule::arrow => arrow = self.arrow(q),
                         Rule::ident => synapse = Some(self.ident(q)),
-                        Rule::param_block => params = self.param_block(q),
+                        Rule::param_block => params = self.param_list(q),
                         _ => {}
                     }
                 }
@@ -740,14 +740,6 @@ impl<'t> Builder<'t> {
             end_comments,
             span,
         }
-    }
-
-    fn param_block(&mut self, p: Pair<'_, Rule>) -> Vec<Param> {
-        self.param_list(p)
-    }
-
-    fn arg_list(&mut self, p: Pair<'_, Rule>) -> Vec<Param> {
-        self.param_list(p)
     }
 
     /// The parameters of a `{ … }` or `( … )` list, with the comments between them.
@@ -1020,7 +1012,7 @@ impl<'t> Builder<'t> {
         for q in p.into_inner() {
             match q.as_rule() {
                 Rule::ident => name = Some(self.ident(q)),
-                Rule::arg_list => args = self.arg_list(q),
+                Rule::arg_list => args = self.param_list(q),
                 _ => {}
             }
         }
