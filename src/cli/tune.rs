@@ -60,6 +60,14 @@ pub(crate) struct Args {
     /// the worst cost without a rollout.
     #[arg(long, value_delimiter = ',')]
     alternate: Vec<String>,
+    /// Curriculum: a pitch assist on the pelvis (N·m/rad toward its launch pitch, damping
+    /// 0.1 s of it) for the first generations, annealed linearly to 0 by `--anneal`; only
+    /// generations without it count for the best, so the tuned network walks unaided.
+    #[arg(long, default_value_t = 0.0)]
+    assist: f64,
+    /// Generation by which the assist has reached 0 (default: half of `--generations`).
+    #[arg(long)]
+    anneal: Option<u64>,
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
@@ -76,6 +84,11 @@ struct Checkpoint {
     tunables: Vec<String>,
     terrains: Vec<String>,
     duration: f64,
+    /// The curriculum's initial pitch assist and the generation it ends (0, 0: none).
+    #[serde(default)]
+    assist: f64,
+    #[serde(default)]
+    anneal: u64,
     /// Wall time spent so far, s (over all sessions of this search).
     wall_s: f64,
     cmaes: CmaesState,
@@ -119,13 +132,14 @@ impl Problem<'_> {
 
     /// Cost of one compiled candidate on one terrain; a loop that cannot be built or
     /// diverges gets the worst cost of every stage.
-    fn rollout(&self, ck: &spinal_net::CompiledKernel, terrain: &Terrain) -> f64 {
+    fn rollout(&self, ck: &spinal_net::CompiledKernel, terrain: &Terrain, assist: f64) -> f64 {
         let Ok(wiring) = crate::sim::Wiring::from_compiled(ck) else {
             return WORST.cost();
         };
         let Ok(mut lp) = ClosedLoop::new(&ck.spec, wiring, &self.body, terrain) else {
             return WORST.cost();
         };
+        lp.set_pitch_assist(assist);
         let opts = RunOptions {
             duration: self.duration,
             record_every: 10,
@@ -148,7 +162,7 @@ impl Problem<'_> {
 
     /// Mean cost over the terrains. The candidate is compiled, and its fictive rhythm
     /// checked, once: neither depends on the terrain.
-    fn cost(&self, u: &[f64]) -> f64 {
+    fn cost(&self, u: &[f64], assist: f64) -> f64 {
         let Ok(ck) = spinal_net::compile_with(self.checked, &self.si(u)) else {
             return WORST.cost();
         };
@@ -160,7 +174,7 @@ impl Problem<'_> {
         }
         self.terrains
             .iter()
-            .map(|t| self.rollout(&ck, t))
+            .map(|t| self.rollout(&ck, t, assist))
             .sum::<f64>()
             / self.terrains.len() as f64
     }
@@ -184,6 +198,23 @@ fn run_inner(a: &Args) -> Result<(), String> {
     }
     if !(a.sigma.is_finite() && a.sigma > 0.0 && a.sigma <= 1.0) {
         return Err(format!("--sigma {}: must be in (0, 1]", a.sigma));
+    }
+    if !(a.assist.is_finite() && a.assist >= 0.0) {
+        return Err(format!(
+            "--assist {}: must be a stiffness >= 0 N m/rad",
+            a.assist
+        ));
+    }
+    let anneal = if a.assist > 0.0 {
+        a.anneal.unwrap_or(a.generations / 2)
+    } else {
+        0
+    };
+    if a.assist > 0.0 && anneal >= a.generations {
+        return Err(format!(
+            "--anneal {anneal}: the assist must end before --generations {}, or no generation scores the network unaided",
+            a.generations
+        ));
     }
     let terrain_names: Vec<String> = a
         .terrains
@@ -269,6 +300,14 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 a.checkpoint.display()
             ));
         }
+        if ck.assist != a.assist || ck.anneal != anneal {
+            return Err(format!(
+                "{}: the checkpoint's curriculum is --assist {} --anneal {}; resume with the same",
+                a.checkpoint.display(),
+                ck.assist,
+                ck.anneal
+            ));
+        }
         if ck.terrains != terrain_names || ck.duration != a.duration {
             return Err(format!(
                 "{}: the checkpoint scored on {} for {} s; resume with the same --terrains and --duration",
@@ -327,8 +366,13 @@ fn run_inner(a: &Args) -> Result<(), String> {
     );
     let started = Instant::now();
     while es.state().generation < a.generations {
+        let g = es.state().generation;
+        let assist = assist_at(a.assist, anneal, g);
         let gen_best =
-            es.step(|xs| pool.install(|| xs.par_iter().map(|x| problem.cost(x)).collect()));
+            es.step(|xs| pool.install(|| xs.par_iter().map(|x| problem.cost(x, assist)).collect()));
+        if assist > 0.0 {
+            es.forget_best();
+        }
         let wall = wall_before + started.elapsed().as_secs_f64();
         let ck = Checkpoint {
             format: FORMAT.into(),
@@ -336,6 +380,8 @@ fn run_inner(a: &Args) -> Result<(), String> {
             tunables: paths.clone(),
             terrains: terrain_names.clone(),
             duration: a.duration,
+            assist: a.assist,
+            anneal,
             wall_s: wall,
             cmaes: es.state().clone(),
         };
@@ -343,13 +389,13 @@ fn run_inner(a: &Args) -> Result<(), String> {
         crate::cli::write_atomic(&a.checkpoint, json.as_bytes())?;
         let best = es.best().map_or(f64::INFINITY, |b| b.cost);
         bar.set_message(format!(
-            "best {best:.2} (this gen {gen_best:.2}, sigma {:.3})",
+            "best {best:.2} (this gen {gen_best:.2}, sigma {:.3}, assist {assist:.0})",
             es.state().sigma
         ));
         bar.inc(1);
         if a.quiet {
             eprintln!(
-                "gen {} best {best:.3} gen {gen_best:.3} sigma {:.4}",
+                "gen {} best {best:.3} gen {gen_best:.3} sigma {:.4} assist {assist:.1}",
                 es.state().generation,
                 es.state().sigma
             );
@@ -359,7 +405,10 @@ fn run_inner(a: &Args) -> Result<(), String> {
     wall_before += started.elapsed().as_secs_f64();
 
     let Some(best) = es.best() else {
-        return Err("no generation was run (already at --generations?)".into());
+        return Err(
+            "no generation without assist was run (already at --generations, or --anneal too late?)"
+                .into(),
+        );
     };
     let values = problem.si(&best.x);
     let out_path = a
@@ -390,6 +439,16 @@ fn run_inner(a: &Args) -> Result<(), String> {
     Ok(())
 }
 
+/// The curriculum's pitch assist in generation `g`: `kp0` falling linearly to 0 at
+/// generation `anneal`, and 0 from then on.
+fn assist_at(kp0: f64, anneal: u64, g: u64) -> f64 {
+    if anneal == 0 || g >= anneal {
+        0.0
+    } else {
+        kp0 * (1.0 - g as f64 / anneal as f64)
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn write_tuned(
     file: &Path,
@@ -417,7 +476,7 @@ fn write_tuned(
     }
     let header = format!(
         "// Tuned by: spinal tune {} --generations {} --seed {} --duration {} --terrains {} (population {}, sigma0 {})\n\
-         // {} evaluations, {:.0} s wall time, best staged cost {:.3}.\n",
+         // {}{} evaluations, {:.0} s wall time, best staged cost {:.3}.\n",
         file.display(),
         a.generations,
         st.seed,
@@ -425,6 +484,15 @@ fn write_tuned(
         a.terrains,
         st.lambda,
         a.sigma,
+        if a.assist > 0.0 {
+            format!(
+                "curriculum: pelvis pitch assist {} N m/rad annealed to 0 by generation {}, unaided after; ",
+                a.assist,
+                a.anneal.unwrap_or(a.generations / 2)
+            )
+        } else {
+            String::new()
+        },
         st.evaluations,
         wall,
         cost
@@ -432,4 +500,18 @@ fn write_tuned(
     let mut text = header;
     text.push_str(&texts[0]);
     crate::cli::write_atomic(out, text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::assist_at;
+
+    #[test]
+    fn the_assist_anneals_to_zero_and_stays_there() {
+        assert_eq!(assist_at(100.0, 10, 0), 100.0);
+        assert_eq!(assist_at(100.0, 10, 5), 50.0);
+        assert_eq!(assist_at(100.0, 10, 10), 0.0);
+        assert_eq!(assist_at(100.0, 10, 11), 0.0);
+        assert_eq!(assist_at(100.0, 0, 0), 0.0);
+    }
 }

@@ -290,6 +290,12 @@ impl ClosedLoop {
         self.lesion = lesion;
     }
 
+    /// Sets the body's pitch assist, a search aid (see `Biped::set_pitch_assist`); a run
+    /// never sets it.
+    pub fn set_pitch_assist(&mut self, kp: f64) {
+        self.body.set_pitch_assist(kp);
+    }
+
     /// The body.
     #[must_use]
     pub fn body(&self) -> &Biped {

@@ -213,6 +213,12 @@ impl Cmaes {
         &self.state
     }
 
+    /// Forgets the best point seen, so that [`Cmaes::best`] counts only later generations
+    /// (a curriculum search scores its assisted generations on an easier problem).
+    pub fn forget_best(&mut self) {
+        self.state.best = None;
+    }
+
     /// The best point seen (unit coordinates) and its cost.
     #[must_use]
     pub fn best(&self) -> Option<&Best> {

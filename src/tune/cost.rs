@@ -8,7 +8,7 @@
 //! | time walked | `1 − min(walked, distance / 0.6 m/s) / duration` | 10⁸ |
 //! | distance | `1 − clamp(distance / (1.2 m/s · duration), 0, 1)` | 10⁶ |
 //! | speed | `min(|mean speed − 1.2 m/s| / 1.2 m/s, 1)` | 10⁴ |
-//! | gait shape | mean of `(1 − r)/2` over hip, knee, ankle against the human reference, of `min(|stance − 0.6| / 0.6, 1)` and of `min(|knee peak phase − 0.72| / 0.5, 1)`; 1 when there is no stride | 100 |
+//! | gait shape | mean of `(1 − r)/2` over hip, knee, ankle against the human reference, of `min(|stance − 0.6| / 0.6, 1)`, of `min(|knee peak phase − 0.72| / 0.5, 1)` (each 1 when there is no stride) and of `min(pelvis pitch RMS / 30°, 1)` | 100 |
 //! | effort | mean muscle activation over the run | 1 |
 //!
 //! Only time spent going forward at half the target speed or more counts as walked: a body
@@ -68,6 +68,7 @@ impl Stages {
             gait.knee_peak_flexion_phase
                 .map_or(1.0, |p| ((p - TARGET_KNEE_PHASE).abs() / 0.5).min(1.0)),
         );
+        shape_terms.push(pitch_error(&out.trace.pelvis));
         let shape = shape_terms.iter().sum::<f64>() / shape_terms.len() as f64;
         let acts = &out.trace.activations;
         let effort = if acts.is_empty() {
@@ -102,6 +103,22 @@ impl Stages {
     }
 }
 
+/// Pelvis pitch RMS about its first sample over 30°, at most 1. The pelvis has no torso
+/// above it and its mass sits on the hip axis, so only the hip muscles hold it level; a
+/// gait that leans it back runs the hips out of extension (scored here before it falls).
+#[must_use]
+pub fn pitch_error(pelvis: &[[f64; 4]]) -> f64 {
+    let Some(first) = pelvis.first() else {
+        return 1.0;
+    };
+    let ms = pelvis
+        .iter()
+        .map(|p| (p[2] - first[2]).powi(2))
+        .sum::<f64>()
+        / pelvis.len() as f64;
+    (ms.sqrt() / 30f64.to_radians()).min(1.0)
+}
+
 /// The part of `survived` seconds that counts as walking for a run that covered `distance`
 /// metres: all of it at a mean speed of [`MIN_WALKING_SPEED`] or more, less when slower.
 #[must_use]
@@ -131,6 +148,26 @@ mod tests {
         assert!(s(0.0, 0.0, 0.4, 1.0, 1.0).cost() < s(0.0, 0.0, 0.5, 0.0, 0.0).cost());
         assert!(s(0.0, 0.0, 0.0, 0.4, 1.0).cost() < s(0.0, 0.0, 0.0, 0.5, 0.0).cost());
         assert_eq!(s(0.0, 0.0, 0.0, 0.0, 0.0).cost(), 0.0);
+    }
+
+    #[test]
+    fn pitch_error_is_rms_about_the_launch_pitch() {
+        let level = [[0.0, 0.9, 0.1, 1.0]; 4];
+        assert_eq!(pitch_error(&level), 0.0);
+        let d = 15f64.to_radians();
+        let tilted = [
+            [0.0, 0.9, 0.0, 1.0],
+            [0.0, 0.9, d, 1.0],
+            [0.0, 0.9, -d, 1.0],
+            [0.0, 0.9, d, 1.0],
+        ];
+        // RMS of (0, d, -d, d) = d * sqrt(3/4); over 30 degrees.
+        assert!((pitch_error(&tilted) - 0.5 * 0.75f64.sqrt()).abs() < 1e-12);
+        assert_eq!(
+            pitch_error(&[[0.0, 0.9, 0.0, 1.0], [0.0, 0.9, 2.0, 1.0]]),
+            1.0
+        );
+        assert_eq!(pitch_error(&[]), 1.0);
     }
 
     #[test]

@@ -47,6 +47,9 @@ struct Muscle {
     velocity: f64,
 }
 
+/// Damping time of the pitch assist: its damping is this times its stiffness, s.
+const ASSIST_DAMPING_S: f64 = 0.1;
+
 /// The muscle-actuated planar biped. See the module docs for the order of events in a step.
 pub struct Biped {
     dt: f64,
@@ -80,6 +83,9 @@ pub struct Biped {
     foot_geom: FootGeom,
     pelvis_geom: [f64; 3],
     terrain: Terrain,
+    /// Pitch stiffness of the tuning aid (`set_pitch_assist`), N·m/rad; 0 unless a search
+    /// sets it.
+    assist_kp: f64,
 }
 
 /// Foot geometry kept for drawing: heel back-bottom and hinge in the heel frame, toe tip in the
@@ -495,6 +501,7 @@ impl Biped {
             },
             pelvis_geom: [p.width, p.height, p.hip_above_bottom],
             terrain: terrain.clone(),
+            assist_kp: 0.0,
         };
         biped.measure_muscles();
         biped.read_sensors();
@@ -529,6 +536,14 @@ impl Biped {
         self.muscles[muscle.index()].activation
     }
 
+    /// A search aid, never part of a run: a spring-damper torque on the pelvis toward its
+    /// launch pitch, `-kp (pitch - launch) - 0.1 s * kp * pitch rate`. Curriculum searches
+    /// anneal `kp` to 0 (the default), because a body that does not fall is easier to
+    /// tune into a gait; the network that comes out must walk without it.
+    pub fn set_pitch_assist(&mut self, kp: f64) {
+        self.assist_kp = if kp.is_finite() { kp.max(0.0) } else { 0.0 };
+    }
+
     /// Advances muscles and physics by one step (`sim.dt`).
     pub fn step(&mut self) {
         // 1. Muscles: exact update with the lengths and velocities of the current state
@@ -541,6 +556,13 @@ impl Biped {
             let rb = &mut self.bodies[b];
             rb.reset_forces(false);
             rb.reset_torques(false);
+        }
+        if self.assist_kp > 0.0 {
+            let rb = &mut self.bodies[self.pelvis];
+            let err = rb.rotation().angle() as f64 - self.launch_pitch;
+            let rate = rb.angvel() as f64;
+            let tau = -self.assist_kp * (err + ASSIST_DAMPING_S * rate);
+            rb.add_torque(tau as Real, false);
         }
         for m in &self.muscles {
             let t = m.model.tension() as Real;
