@@ -5,7 +5,7 @@ use spinal::sim::{
     alternates, fictive_spikes, ClosedLoop, Lesion, Outcome, RunOptions, Summary, Wiring,
 };
 use spinal_body::{BodyConfig, SensorId, Side, Terrain};
-use spinal_kernel::NeuronId;
+use spinal_kernel::{Kernel, NetworkSpec, NeuronId, NeuronSpec};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -102,6 +102,62 @@ fn contact_sensors() -> Vec<SensorId> {
             ]
         })
         .collect()
+}
+
+/// Mean reported potential (V) of one neuron alone over 1 s (the first 0.2 s skipped) with a
+/// tonic current `i` (A): what the loop hands to the muscle's stimulus-tension curve,
+/// averaged as the coupling averages it.
+fn mean_potential(n: &NeuronSpec, i: f64) -> f64 {
+    let mut n = n.clone();
+    n.i_tonic = i;
+    let spec = NetworkSpec {
+        dt: 1e-4,
+        seed: 1,
+        neurons: vec![n],
+        classes: Vec::new(),
+        spiking: Vec::new(),
+        graded: Vec::new(),
+        electrical: Vec::new(),
+        inputs: Vec::new(),
+        outputs: Vec::new(),
+    };
+    let mut k = Kernel::new(&spec).unwrap();
+    let (mut sum, mut count) = (0.0, 0u32);
+    for step in 0..10_000 {
+        k.step().unwrap();
+        if step >= 2_000 {
+            sum += k.voltage(NeuronId(0));
+            count += 1;
+        }
+    }
+    sum / f64::from(count)
+}
+
+#[test]
+fn motoneurons_are_graded_so_more_drive_means_more_force() {
+    // The muscle reads its motoneuron's membrane potential through a rising sigmoid. A
+    // spiking motoneuron spends more of its time at reset the harder it is driven, so its
+    // mean potential, and the muscle force, fall with the drive above rheobase: the
+    // controller would push on an actuator that weakens. biped.snn's motoneurons are
+    // graded (non-spiking), as AnimatLab feeds muscles through a non-spiking neuron.
+    let ck = biped_network();
+    for name in ck.neuron_names.iter().filter(|n| n.ends_with("_mn")) {
+        let id = probe(&ck, name).1;
+        let n = &ck.spec.neurons[id.index()];
+        assert!(!n.spiking, "{name} spikes");
+        let v: Vec<f64> = [2e-9, 5e-9, 10e-9, 20e-9, 40e-9]
+            .iter()
+            .map(|&i| mean_potential(n, i))
+            .collect();
+        assert!(v.windows(2).all(|w| w[1] > w[0] + 1e-4), "{name}: {v:?}");
+    }
+    // The contrast: a spiking LIF (threshold -48 mV, rheobase 12 nA, 2 ms refractory).
+    let lif = NeuronSpec::lif(10e-9, 1e-6, -60e-3, -60e-3, -48e-3, 2e-3);
+    let (near, hard) = (mean_potential(&lif, 14e-9), mean_potential(&lif, 60e-9));
+    assert!(
+        hard < near - 1e-3,
+        "spiking: {near} V at 14 nA, {hard} V at 60 nA"
+    );
 }
 
 #[test]

@@ -368,8 +368,13 @@ fn run_inner(a: &Args) -> Result<(), String> {
     while es.state().generation < a.generations {
         let g = es.state().generation;
         let assist = assist_at(a.assist, anneal, g);
-        let gen_best =
-            es.step(|xs| pool.install(|| xs.par_iter().map(|x| problem.cost(x, assist)).collect()));
+        let mut worst = 0usize;
+        let gen_best = es.step(|xs| {
+            let costs: Vec<f64> =
+                pool.install(|| xs.par_iter().map(|x| problem.cost(x, assist)).collect());
+            worst = costs.iter().filter(|&&c| c >= WORST.cost()).count();
+            costs
+        });
         if assist > 0.0 {
             es.forget_best();
         }
@@ -389,13 +394,13 @@ fn run_inner(a: &Args) -> Result<(), String> {
         crate::cli::write_atomic(&a.checkpoint, json.as_bytes())?;
         let best = es.best().map_or(f64::INFINITY, |b| b.cost);
         bar.set_message(format!(
-            "best {best:.2} (this gen {gen_best:.2}, sigma {:.3}, assist {assist:.0})",
+            "best {best:.2} (this gen {gen_best:.2}, {worst} unbuildable or arrhythmic, sigma {:.3}, assist {assist:.0})",
             es.state().sigma
         ));
         bar.inc(1);
         if a.quiet {
             eprintln!(
-                "gen {} best {best:.3} gen {gen_best:.3} sigma {:.4} assist {assist:.1}",
+                "gen {} best {best:.3} gen {gen_best:.3} worst-scored {worst} sigma {:.4} assist {assist:.1}",
                 es.state().generation,
                 es.state().sigma
             );
