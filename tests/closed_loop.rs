@@ -111,15 +111,8 @@ fn mean_potential(n: &NeuronSpec, i: f64) -> f64 {
     let mut n = n.clone();
     n.i_tonic = i;
     let spec = NetworkSpec {
-        dt: 1e-4,
-        seed: 1,
         neurons: vec![n],
-        classes: Vec::new(),
-        spiking: Vec::new(),
-        graded: Vec::new(),
-        electrical: Vec::new(),
-        inputs: Vec::new(),
-        outputs: Vec::new(),
+        ..NetworkSpec::empty(1e-4, 1)
     };
     let mut k = Kernel::new(&spec).unwrap();
     let (mut sum, mut count) = (0.0, 0u32);

@@ -75,15 +75,8 @@ fn random_skeleton(n: usize, seed: u64) -> NetworkSpec {
         })
         .collect();
     NetworkSpec {
-        dt: 1e-4,
-        seed,
         neurons,
-        classes: Vec::new(),
-        spiking: Vec::new(),
-        graded: Vec::new(),
-        electrical: Vec::new(),
-        inputs: Vec::new(),
-        outputs: Vec::new(),
+        ..NetworkSpec::empty(1e-4, seed)
     }
 }
 

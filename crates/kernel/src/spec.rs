@@ -353,6 +353,24 @@ pub struct OutputSpec {
     pub neuron: NeuronId,
 }
 
+impl NetworkSpec {
+    /// A network with no neurons, synapses, inputs or outputs yet, stepped at `dt` (s).
+    #[must_use]
+    pub fn empty(dt: f64, seed: u64) -> NetworkSpec {
+        NetworkSpec {
+            dt,
+            seed,
+            neurons: Vec::new(),
+            classes: Vec::new(),
+            spiking: Vec::new(),
+            graded: Vec::new(),
+            electrical: Vec::new(),
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+        }
+    }
+}
+
 impl NeuronSpec {
     /// A plain leaky integrate-and-fire neuron (the paper's eqs. 1–2) with reset and no noise;
     /// `v_peak` is 0 V, `v_init` is `e_rest`, `i_tonic` 0. Fields may be changed afterwards.

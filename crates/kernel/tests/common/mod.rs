@@ -4,17 +4,7 @@
 use spinal_kernel::*;
 
 pub(crate) fn net(dt: f64) -> NetworkSpec {
-    NetworkSpec {
-        dt,
-        seed: 1,
-        neurons: Vec::new(),
-        classes: Vec::new(),
-        spiking: Vec::new(),
-        graded: Vec::new(),
-        electrical: Vec::new(),
-        inputs: Vec::new(),
-        outputs: Vec::new(),
-    }
+    NetworkSpec::empty(dt, 1)
 }
 
 /// A neuron that never spikes, at rest.
