@@ -169,7 +169,7 @@ fn fictive_rhythm_with_sensors_silent() {
 }
 
 #[test]
-#[ignore = "networks/biped.snn does not walk yet: with its current values the biped falls within seconds (see benches/CLOSED_LOOP.md for the measured distance); this asserts the paper's entrainment result and must pass once it walks"]
+#[ignore = "networks/biped.snn does not walk yet: with its current values the biped falls after about 8 s (README, where it stands; `spinal run --entrainment` measures both conditions); this asserts the paper's entrainment result and must pass once it walks"]
 fn entrainment_contact_afferents_make_the_difference() {
     let ck = biped_network();
     let probes = vec![probe(&ck, "rg[L]"), probe(&ck, "rg[R]")];
@@ -192,6 +192,17 @@ fn spinal() -> Command {
     Command::new(env!("CARGO_BIN_EXE_spinal"))
 }
 
+/// `spinal run networks/biped.snn --quiet --out DIR` with `extra` arguments.
+fn run_biped_cli(dir: &Path, extra: &[&str]) -> std::process::Output {
+    spinal()
+        .args(["run", "networks/biped.snn", "--quiet", "--out"])
+        .arg(dir)
+        .args(extra)
+        .current_dir(root())
+        .output()
+        .unwrap()
+}
+
 fn summary_of(dir: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json written");
     serde_json::from_str(&text).expect("summary.json is JSON")
@@ -200,19 +211,7 @@ fn summary_of(dir: &Path) -> serde_json::Value {
 #[test]
 fn run_writes_summary_and_trace_with_the_contract_fields() {
     let dir = tempfile::tempdir().unwrap();
-    let out = spinal()
-        .args([
-            "run",
-            "networks/biped.snn",
-            "--duration",
-            "1",
-            "--quiet",
-            "--out",
-        ])
-        .arg(dir.path())
-        .current_dir(root())
-        .output()
-        .unwrap();
+    let out = run_biped_cli(dir.path(), &["--duration", "1"]);
     let code = out.status.code();
     assert!(
         code == Some(0) || code == Some(3),
@@ -251,6 +250,35 @@ fn run_writes_summary_and_trace_with_the_contract_fields() {
     let n = header.split(',').count();
     assert!(lines.clone().count() >= 10);
     assert!(lines.all(|l| l.split(',').count() == n));
+}
+
+#[test]
+fn run_entrainment_compares_intact_and_cut_afferents() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = run_biped_cli(dir.path(), &["--duration", "3", "--entrainment"]);
+    assert!(
+        matches!(out.status.code(), Some(0 | 3)),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(dir.path().join("entrainment.json")).unwrap();
+    let e: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let runs = e["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0]["condition"], "afferents intact");
+    assert_eq!(runs[1]["condition"], "heel and toe afferents cut");
+    // The intact run is the run itself: the same outcome as summary.json.
+    let s = summary_of(dir.path());
+    assert_eq!(runs[0]["walked_s"], s["walked_s"]);
+    assert_eq!(runs[0]["fell"], s["fell"]);
+    // The cut run loses the contact afferents, not the rhythm generator: it still spikes.
+    for r in runs {
+        let n = r["rg_spikes"].as_array().unwrap();
+        assert!(n.iter().all(|k| k.as_u64().unwrap() > 0), "{r}");
+    }
+    let svg = std::fs::read_to_string(dir.path().join("entrainment.svg")).unwrap();
+    roxmltree::Document::parse(&svg).expect("entrainment.svg is XML");
+    assert!(svg.contains("rg[L] (heel and toe afferents cut)"));
 }
 
 #[test]

@@ -3,10 +3,10 @@
 //! Exit 0 when the biped walked the whole duration, 3 when it fell, 1 on any error.
 
 use crate::report::{
-    parse_gait_reference, write_run_report, GaitCycle, LegAngles, Line, PotentialPanel, RunData,
-    VoltageRow,
+    entrainment_svg, parse_gait_reference, write_run_report, EntrainmentRun, GaitCycle, LegAngles,
+    Line, PotentialPanel, RunData, VoltageRow,
 };
-use crate::sim::{ClosedLoop, GaitReference, Lesion, RunOptions, Summary, Wiring};
+use crate::sim::{alternates, ClosedLoop, GaitReference, Lesion, RunOptions, Summary, Wiring};
 use crate::Front;
 use spinal_body::{BodyConfig, SensorId, Side, Terrain};
 use spinal_kernel::NeuronId;
@@ -36,6 +36,11 @@ pub(crate) struct Args {
     /// (`heel_contact[L]`) or a quantity for both sides (`heel_contact,toe_contact`).
     #[arg(long, value_delimiter = ',')]
     cut: Vec<String>,
+    /// Also run the network twice more, with its afferents and with every heel and toe
+    /// afferent cut, and write `entrainment.svg` and `entrainment.json` comparing the two
+    /// (the network needs its rhythm generator named `rg[L]`, `rg[R]`).
+    #[arg(long)]
+    entrainment: bool,
     /// Do not show a progress bar.
     #[arg(long)]
     quiet: bool,
@@ -243,6 +248,9 @@ fn run_inner(a: &Args) -> Result<u8, String> {
         .and_then(|r| std::fs::read_to_string(&r.path).ok())
         .and_then(|t| parse_gait_reference(&t).ok());
     write_report(a, &out, &summary, &terrain, report_ref.as_ref())?;
+    if a.entrainment {
+        entrainment(a, &p, &body, &terrain, duration)?;
+    }
 
     eprintln!(
         "{}: {} {:.2} s, {:.2} m at {:.2} m/s ({}; {:.0}x real time) -> {}",
@@ -332,6 +340,112 @@ fn write_report(
     };
     let value = serde_json::to_value(summary).map_err(|e| e.to_string())?;
     write_run_report(&a.out, &data, &value)
+}
+
+/// `--entrainment`: the network with its afferents and with every heel and toe afferent
+/// cut, on the same terrain for the same time; the figure and numbers of the two.
+fn entrainment(
+    a: &Args,
+    p: &Prepared,
+    body: &BodyConfig,
+    terrain: &Terrain,
+    duration: f64,
+) -> Result<(), String> {
+    let names = &p.compiled.neuron_names;
+    let rg: Vec<(String, NeuronId)> = ["rg[L]", "rg[R]"]
+        .iter()
+        .filter_map(|n| {
+            let i = names.iter().position(|m| m == n)?;
+            Some(((*n).to_string(), NeuronId(i as u32)))
+        })
+        .collect();
+    if rg.len() != 2 {
+        return Err(format!(
+            "--entrainment: {} has no neurons rg[L] and rg[R], the rhythm generator it compares",
+            a.file.display()
+        ));
+    }
+    let cut = cut_sensors(&["heel_contact".to_string(), "toe_contact".to_string()])?;
+    let conditions = [
+        ("afferents intact", Lesion::default()),
+        (
+            "heel and toe afferents cut",
+            Lesion {
+                cut_sensors: cut,
+                silence_motors: false,
+            },
+        ),
+    ];
+    let mut outs = Vec::new();
+    for (label, lesion) in conditions {
+        let mut lp = ClosedLoop::new(&p.compiled.spec, p.wiring.clone(), body, terrain)
+            .map_err(|e| format!("{}: {e}", a.file.display()))?;
+        lp.set_lesion(lesion);
+        let opts = RunOptions {
+            duration,
+            probes: rg.clone(),
+            ..RunOptions::default()
+        };
+        let out = lp
+            .run(&opts, &mut |_| {})
+            .map_err(|e| format!("{}: {e}", a.file.display()))?;
+        outs.push((label, out));
+    }
+    let xs: Vec<Vec<f64>> = outs
+        .iter()
+        .map(|(_, o)| o.trace.pelvis.iter().map(|q| q[0] - o.x_start).collect())
+        .collect();
+    let runs: Vec<EntrainmentRun<'_>> = outs
+        .iter()
+        .zip(&xs)
+        .map(|((label, o), x)| EntrainmentRun {
+            label,
+            t: &o.trace.time,
+            x,
+            spikes: &o.trace.probe_spikes,
+        })
+        .collect();
+    let neurons: Vec<String> = rg.iter().map(|(n, _)| n.clone()).collect();
+    let title = format!("Entrainment: {} on {terrain}", a.file.display());
+    let svg = entrainment_svg(&title, &neurons, &runs);
+    crate::cli::write_atomic(&a.out.join("entrainment.svg"), svg.as_bytes())?;
+    let rows: Vec<serde_json::Value> = outs
+        .iter()
+        .map(|(label, o)| {
+            let s = &o.trace.probe_spikes;
+            serde_json::json!({
+                "condition": label,
+                "fell": o.fell,
+                "walked_s": o.walked_s,
+                "distance_m": o.x_end - o.x_start,
+                "rg_spikes": [s[0].len(), s[1].len()],
+                "rg_alternates": alternates(&s[0], &s[1]),
+            })
+        })
+        .collect();
+    let json = serde_json::to_string_pretty(&serde_json::json!({
+        "terrain": terrain.to_string(),
+        "duration_s": duration,
+        "runs": rows,
+    }))
+    .map_err(|e| e.to_string())?;
+    crate::cli::write_atomic(
+        &a.out.join("entrainment.json"),
+        format!("{json}\n").as_bytes(),
+    )?;
+    for (label, o) in &outs {
+        eprintln!(
+            "entrainment, {label}: {} {:.2} s, {:.2} m",
+            if o.fell {
+                "fell after"
+            } else {
+                "stayed up for"
+            },
+            o.walked_s,
+            o.x_end - o.x_start
+        );
+    }
+    Ok(())
 }
 
 /// About eight evenly spaced poses for the stick-frame strip.

@@ -12,6 +12,7 @@
 //! Units: time in seconds, membrane potentials handed in as volts (drawn in mV), angles in
 //! degrees, forces in newtons.
 
+mod entrainment;
 mod gait;
 mod html;
 mod lines;
@@ -22,6 +23,7 @@ mod svg;
 #[cfg(test)]
 mod tests;
 
+pub use entrainment::{entrainment_svg, EntrainmentRun};
 pub use gait::{cycle_band, cycle_pct, joint_angles_svg, parse_gait_reference, Band, GaitCycle};
 pub use html::{report_html, Figure, ReportPage};
 pub use lines::{contact_forces_svg, line_plot_svg, Line, LinePlot};

@@ -444,3 +444,54 @@ fn report_page_is_self_contained() {
     let xml = html.trim_start_matches("<!DOCTYPE html>\n");
     parse(xml);
 }
+
+#[test]
+fn entrainment_stacks_both_runs_and_labels_every_row() {
+    let t: Vec<f64> = (0..100).map(|k| 0.01 * f64::from(k)).collect();
+    let x: Vec<f64> = t.iter().map(|s| 1.2 * s).collect();
+    let (t_cut, x_cut) = (&t[..40], &x[..40]);
+    let spikes = vec![vec![0.1, 0.2, 0.3], vec![0.5, 0.6]];
+    let neurons = vec!["rg[L]".to_owned(), "rg[R]".to_owned()];
+    let runs = [
+        EntrainmentRun {
+            label: "afferents intact",
+            t: &t,
+            x: &x,
+            spikes: &spikes,
+        },
+        EntrainmentRun {
+            label: "contact afferents cut",
+            t: t_cut,
+            x: x_cut,
+            spikes: &spikes,
+        },
+    ];
+    let a = entrainment_svg("entrainment", &neurons, &runs);
+    assert_eq!(a, entrainment_svg("entrainment", &neurons, &runs));
+    let doc = parse(&a);
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "svg");
+    // Two figures stacked: the outer height is the sum of theirs.
+    let inner: Vec<f64> = root
+        .children()
+        .filter(|n| n.has_tag_name("g"))
+        .filter_map(|g| g.children().find(|n| n.has_tag_name("svg")))
+        .filter_map(|s| s.attribute("height")?.parse().ok())
+        .collect();
+    assert_eq!(inner.len(), 2);
+    let outer: f64 = root.attribute("height").unwrap().parse().unwrap();
+    assert!((outer - inner.iter().sum::<f64>()).abs() < 1e-9);
+    let labels = texts(&doc);
+    for want in [
+        "afferents intact",
+        "contact afferents cut",
+        "rg[L] (afferents intact)",
+        "rg[R] (contact afferents cut)",
+        "pelvis forward position (m)",
+    ] {
+        assert!(
+            labels.iter().any(|l| l == want),
+            "missing {want}: {labels:?}"
+        );
+    }
+}
