@@ -294,3 +294,59 @@ fn tune_refuses_an_unknown_neuron_to_keep_alternating() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--alternate rg[X]: no such neuron"), "{err}");
 }
+
+#[test]
+fn tune_writes_checks_and_resumes_only_the_same_search() {
+    let dir = tmp();
+    let ck = dir.path().join("ck.json").display().to_string();
+    let out_file = dir.path().join("tuned.snn").display().to_string();
+    let base = [
+        "tune",
+        "networks/biped.snn",
+        "--population",
+        "4",
+        "--duration",
+        "0.3",
+        "--launch-speeds",
+        "1.1,1.3",
+        "--assist",
+        "100",
+        "--anneal",
+        "1",
+        "--threads",
+        "1",
+        "--quiet",
+        "--checkpoint",
+        &ck,
+        "-o",
+        &out_file,
+    ];
+    let with = |extra: &[&str]| {
+        let mut v: Vec<&str> = base.to_vec();
+        v.extend_from_slice(extra);
+        spinal(&v)
+    };
+    let out = with(&["--generations", "2"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
+    assert!(tuned.contains("--launch-speeds 1.1,1.3"), "{tuned}");
+    assert!(
+        tuned.contains("curriculum: pelvis pitch assist 100"),
+        "{tuned}"
+    );
+    assert_eq!(code(&spinal(&["check", &out_file])), 0);
+    // The same search goes on; another one is refused, naming what differs.
+    let out = with(&["--generations", "3", "--resume"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let mut other: Vec<&str> = base.to_vec();
+    let i = other.iter().position(|a| *a == "1.1,1.3").unwrap();
+    other[i] = "1.2";
+    other.extend_from_slice(&["--generations", "4", "--resume"]);
+    let out = spinal(&other);
+    assert_eq!(code(&out), 1);
+    assert!(stderr(&out).contains("--launch-speeds"), "{}", stderr(&out));
+    // An assist that never ends leaves no unaided generation to take the result from.
+    let out = with(&["--generations", "1"]);
+    assert_eq!(code(&out), 1);
+    assert!(stderr(&out).contains("--anneal"), "{}", stderr(&out));
+}

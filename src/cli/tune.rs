@@ -43,6 +43,11 @@ pub(crate) struct Args {
     /// Conditions every candidate is scored on, comma-separated terrains (mean cost).
     #[arg(long, default_value = "flat")]
     terrains: String,
+    /// Launch speeds (m/s of the hip axis), comma-separated: every terrain is scored from
+    /// each, so that a gait must settle from more than one initial state (default: the
+    /// body file's).
+    #[arg(long, value_delimiter = ',')]
+    launch_speeds: Vec<f64>,
     /// Population size (default 4 + 3 ln n).
     #[arg(long)]
     population: Option<usize>,
@@ -83,6 +88,9 @@ struct Checkpoint {
     network_hash: String,
     tunables: Vec<String>,
     terrains: Vec<String>,
+    /// `--launch-speeds` (empty: the body file's).
+    #[serde(default)]
+    launch_speeds: Vec<f64>,
     duration: f64,
     /// The curriculum's initial pitch assist and the generation it ends (0, 0: none).
     #[serde(default)]
@@ -112,7 +120,8 @@ struct Problem<'a> {
     lo: Vec<f64>,
     hi: Vec<f64>,
     terrains: Vec<Terrain>,
-    body: BodyConfig,
+    /// The body once per launch speed.
+    bodies: Vec<BodyConfig>,
     duration: f64,
     reference: Option<GaitReference>,
     /// Neurons that must alternate with the afferents silent (`--alternate`).
@@ -130,13 +139,19 @@ impl Problem<'_> {
             .collect()
     }
 
-    /// Cost of one compiled candidate on one terrain; a loop that cannot be built or
-    /// diverges gets the worst cost of every stage.
-    fn rollout(&self, ck: &spinal_net::CompiledKernel, terrain: &Terrain, assist: f64) -> f64 {
+    /// Cost of one compiled candidate on one terrain from one launch; a loop that cannot be
+    /// built or diverges gets the worst cost of every stage.
+    fn rollout(
+        &self,
+        ck: &spinal_net::CompiledKernel,
+        body: &BodyConfig,
+        terrain: &Terrain,
+        assist: f64,
+    ) -> f64 {
         let Ok(wiring) = crate::sim::Wiring::from_compiled(ck) else {
             return WORST.cost();
         };
-        let Ok(mut lp) = ClosedLoop::new(&ck.spec, wiring, &self.body, terrain) else {
+        let Ok(mut lp) = ClosedLoop::new(&ck.spec, wiring, body, terrain) else {
             return WORST.cost();
         };
         lp.set_pitch_assist(assist);
@@ -160,8 +175,8 @@ impl Problem<'_> {
         Stages::of(&out, &gait, self.duration).cost()
     }
 
-    /// Mean cost over the terrains. The candidate is compiled, and its fictive rhythm
-    /// checked, once: neither depends on the terrain.
+    /// Mean cost over the terrains and launches. The candidate is compiled, and its fictive
+    /// rhythm checked, once: neither depends on the condition.
     fn cost(&self, u: &[f64], assist: f64) -> f64 {
         let Ok(ck) = spinal_net::compile_with(self.checked, &self.si(u)) else {
             return WORST.cost();
@@ -172,11 +187,13 @@ impl Problem<'_> {
                 _ => return WORST.cost(),
             }
         }
+        let n = self.terrains.len() * self.bodies.len();
         self.terrains
             .iter()
-            .map(|t| self.rollout(&ck, t, assist))
+            .flat_map(|t| self.bodies.iter().map(move |b| (t, b)))
+            .map(|(t, b)| self.rollout(&ck, b, t, assist))
             .sum::<f64>()
-            / self.terrains.len() as f64
+            / n as f64
     }
 }
 
@@ -233,6 +250,18 @@ fn run_inner(a: &Args) -> Result<(), String> {
         return Err("--terrains: give at least one terrain".into());
     }
     let body = body_config(a.body.as_deref())?;
+    let mut bodies = Vec::new();
+    for &v in &a.launch_speeds {
+        if !(v.is_finite() && (0.0..=5.0).contains(&v)) {
+            return Err(format!("--launch-speeds {v}: must be in 0..5 m/s"));
+        }
+        let mut b = body.clone();
+        b.launch.forward_velocity = v;
+        bodies.push(b);
+    }
+    if bodies.is_empty() {
+        bodies.push(body);
+    }
     let p = prepare(&a.file)?;
     let checked = p
         .front
@@ -274,7 +303,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         lo: tun.iter().map(|t| t.lo).collect(),
         hi: tun.iter().map(|t| t.hi).collect(),
         terrains,
-        body,
+        bodies,
         duration: a.duration,
         reference,
     };
@@ -306,6 +335,13 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 a.checkpoint.display(),
                 ck.assist,
                 ck.anneal
+            ));
+        }
+        if ck.launch_speeds != a.launch_speeds {
+            return Err(format!(
+                "{}: the checkpoint scored from launch speeds {:?}; resume with the same --launch-speeds",
+                a.checkpoint.display(),
+                ck.launch_speeds
             ));
         }
         if ck.terrains != terrain_names || ck.duration != a.duration {
@@ -384,6 +420,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
             network_hash: hash.clone(),
             tunables: paths.clone(),
             terrains: terrain_names.clone(),
+            launch_speeds: a.launch_speeds.clone(),
             duration: a.duration,
             assist: a.assist,
             anneal,
@@ -480,13 +517,19 @@ fn write_tuned(
         }
     }
     let header = format!(
-        "// Tuned by: spinal tune {} --generations {} --seed {} --duration {} --terrains {} (population {}, sigma0 {})\n\
+        "// Tuned by: spinal tune {} --generations {} --seed {} --duration {} --terrains {}{} (population {}, sigma0 {})\n\
          // {}{} evaluations, {:.0} s wall time, best staged cost {:.3}.\n",
         file.display(),
         a.generations,
         st.seed,
         a.duration,
         a.terrains,
+        if a.launch_speeds.is_empty() {
+            String::new()
+        } else {
+            let v: Vec<String> = a.launch_speeds.iter().map(f64::to_string).collect();
+            format!(" --launch-speeds {}", v.join(","))
+        },
         st.lambda,
         a.sigma,
         if a.assist > 0.0 {
