@@ -48,6 +48,12 @@ pub(crate) struct Args {
     /// body file's).
     #[arg(long, value_delimiter = ',')]
     launch_speeds: Vec<f64>,
+    /// Robust search: every generation, score each candidate from this many launch speeds
+    /// drawn afresh (seeded) within 0.1 m/s of each `--launch-speeds` entry, so that no
+    /// candidate can fit one trajectory; the result is then the search mean, not the best
+    /// sample (0: fixed launches).
+    #[arg(long, default_value_t = 0)]
+    perturb: usize,
     /// Population size (default 4 + 3 ln n).
     #[arg(long)]
     population: Option<usize>,
@@ -91,6 +97,9 @@ struct Checkpoint {
     /// `--launch-speeds` (empty: the body file's).
     #[serde(default)]
     launch_speeds: Vec<f64>,
+    /// `--perturb`.
+    #[serde(default)]
+    perturb: usize,
     duration: f64,
     /// The curriculum's initial pitch assist and the generation it ends (0, 0: none).
     #[serde(default)]
@@ -177,7 +186,7 @@ impl Problem<'_> {
 
     /// Mean cost over the terrains and launches. The candidate is compiled, and its fictive
     /// rhythm checked, once: neither depends on the condition.
-    fn cost(&self, u: &[f64], assist: f64) -> f64 {
+    fn cost(&self, u: &[f64], assist: f64, bodies: &[BodyConfig]) -> f64 {
         let Ok(ck) = spinal_net::compile_with(self.checked, &self.si(u)) else {
             return WORST.cost();
         };
@@ -187,10 +196,10 @@ impl Problem<'_> {
                 _ => return WORST.cost(),
             }
         }
-        let n = self.terrains.len() * self.bodies.len();
+        let n = self.terrains.len() * bodies.len();
         self.terrains
             .iter()
-            .flat_map(|t| self.bodies.iter().map(move |b| (t, b)))
+            .flat_map(|t| bodies.iter().map(move |b| (t, b)))
             .map(|(t, b)| self.rollout(&ck, b, t, assist))
             .sum::<f64>()
             / n as f64
@@ -337,11 +346,12 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 ck.anneal
             ));
         }
-        if ck.launch_speeds != a.launch_speeds {
+        if ck.launch_speeds != a.launch_speeds || ck.perturb != a.perturb {
             return Err(format!(
-                "{}: the checkpoint scored from launch speeds {:?}; resume with the same --launch-speeds",
+                "{}: the checkpoint scored from launch speeds {:?}, perturbed {} times; resume with the same --launch-speeds and --perturb",
                 a.checkpoint.display(),
-                ck.launch_speeds
+                ck.launch_speeds,
+                ck.perturb
             ));
         }
         if ck.terrains != terrain_names || ck.duration != a.duration {
@@ -404,14 +414,22 @@ fn run_inner(a: &Args) -> Result<(), String> {
     while es.state().generation < a.generations {
         let g = es.state().generation;
         let assist = assist_at(a.assist, anneal, g);
+        let bodies = if a.perturb > 0 {
+            perturbed(&problem.bodies, a.perturb, es.state().seed, g)
+        } else {
+            problem.bodies.clone()
+        };
         let mut worst = 0usize;
         let gen_best = es.step(|xs| {
-            let costs: Vec<f64> =
-                pool.install(|| xs.par_iter().map(|x| problem.cost(x, assist)).collect());
+            let costs: Vec<f64> = pool.install(|| {
+                xs.par_iter()
+                    .map(|x| problem.cost(x, assist, &bodies))
+                    .collect()
+            });
             worst = costs.iter().filter(|&&c| c >= WORST.cost()).count();
             costs
         });
-        if assist > 0.0 {
+        if assist > 0.0 || a.perturb > 0 {
             es.forget_best();
         }
         let wall = wall_before + started.elapsed().as_secs_f64();
@@ -421,6 +439,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
             tunables: paths.clone(),
             terrains: terrain_names.clone(),
             launch_speeds: a.launch_speeds.clone(),
+            perturb: a.perturb,
             duration: a.duration,
             assist: a.assist,
             anneal,
@@ -446,13 +465,20 @@ fn run_inner(a: &Args) -> Result<(), String> {
     bar.finish_and_clear();
     wall_before += started.elapsed().as_secs_f64();
 
-    let Some(best) = es.best() else {
-        return Err(
-            "no generation without assist was run (already at --generations, or --anneal too late?)"
-                .into(),
-        );
+    // With fresh launches every generation no two costs are comparable, so the result is
+    // where the search ended up: its mean.
+    let (x, cost) = if a.perturb > 0 {
+        (es.state().mean.clone(), f64::NAN)
+    } else {
+        let Some(best) = es.best() else {
+            return Err(
+                "no generation without assist was run (already at --generations, or --anneal too late?)"
+                    .into(),
+            );
+        };
+        (best.x.clone(), best.cost)
     };
-    let values = problem.si(&best.x);
+    let values = problem.si(&x);
     let out_path = a
         .output
         .clone()
@@ -464,12 +490,17 @@ fn run_inner(a: &Args) -> Result<(), String> {
         &values,
         a,
         es.state(),
-        best.cost,
+        cost,
         wall_before,
     )?;
     eprintln!(
-        "best cost {:.3} after {} generations, {} evaluations, {:.0} s; wrote {}",
-        best.cost,
+        "{} {:.3} after {} generations, {} evaluations, {:.0} s; wrote {}",
+        if a.perturb > 0 {
+            "search mean (costs of perturbed launches are not comparable)"
+        } else {
+            "best cost"
+        },
+        cost,
         es.state().generation,
         es.state().evaluations,
         wall_before,
@@ -480,6 +511,34 @@ fn run_inner(a: &Args) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// `--perturb`: `k` launch speeds for generation `g`, each drawn uniformly within
+/// [`PERTURB_MPS`] of one of `bodies`' launch speeds; the same seed and generation give the
+/// same draws (a resumed search scores as an uninterrupted one).
+fn perturbed(bodies: &[BodyConfig], k: usize, seed: u64, g: u64) -> Vec<BodyConfig> {
+    let mut state = seed ^ g.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    let mut unit = || {
+        // splitmix64
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        (z ^ (z >> 31)) as f64 / u64::MAX as f64
+    };
+    let mut out = Vec::with_capacity(bodies.len() * k);
+    for b in bodies {
+        for _ in 0..k {
+            let mut c = b.clone();
+            c.launch.forward_velocity =
+                (b.launch.forward_velocity + PERTURB_MPS * (2.0 * unit() - 1.0)).max(0.0);
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// Half-width of the `--perturb` launch-speed draws, m/s.
+const PERTURB_MPS: f64 = 0.1;
 
 /// The curriculum's pitch assist in generation `g`: `kp0` falling linearly to 0 at
 /// generation `anneal`, and 0 from then on.
@@ -518,7 +577,7 @@ fn write_tuned(
     }
     let header = format!(
         "// Tuned by: spinal tune {} --generations {} --seed {} --duration {} --terrains {}{} (population {}, sigma0 {})\n\
-         // {}{} evaluations, {:.0} s wall time, best staged cost {:.3}.\n",
+         // {}{} evaluations, {:.0} s wall time, {}.\n",
         file.display(),
         a.generations,
         st.seed,
@@ -529,6 +588,10 @@ fn write_tuned(
         } else {
             let v: Vec<String> = a.launch_speeds.iter().map(f64::to_string).collect();
             format!(" --launch-speeds {}", v.join(","))
+        } + &if a.perturb > 0 {
+            format!(" --perturb {}", a.perturb)
+        } else {
+            String::new()
         },
         st.lambda,
         a.sigma,
@@ -543,7 +606,11 @@ fn write_tuned(
         },
         st.evaluations,
         wall,
-        cost
+        if cost.is_finite() {
+            format!("best staged cost {cost:.3}")
+        } else {
+            "the values are the search mean".to_string()
+        }
     );
     let mut text = header;
     text.push_str(&texts[0]);
@@ -553,6 +620,24 @@ fn write_tuned(
 #[cfg(test)]
 mod tests {
     use super::assist_at;
+
+    #[test]
+    fn perturbed_launches_are_seeded_and_within_range() {
+        let b = vec![spinal_body::BodyConfig::default()];
+        let v = |seed, g| -> Vec<f64> {
+            super::perturbed(&b, 4, seed, g)
+                .iter()
+                .map(|c| c.launch.forward_velocity)
+                .collect()
+        };
+        let base = b[0].launch.forward_velocity;
+        assert_eq!(v(1, 7), v(1, 7));
+        assert_ne!(v(1, 7), v(1, 8));
+        assert_ne!(v(1, 7), v(2, 7));
+        assert!(v(1, 7)
+            .iter()
+            .all(|x| (x - base).abs() <= super::PERTURB_MPS));
+    }
 
     #[test]
     fn the_assist_anneals_to_zero_and_stays_there() {
