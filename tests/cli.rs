@@ -349,4 +349,38 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
     let out = with(&["--generations", "1"]);
     assert_eq!(code(&out), 1);
     assert!(stderr(&out).contains("--anneal"), "{}", stderr(&out));
+    // Without --anneal the schedule is half the generations asked for at the start, and a
+    // resumed search with more generations keeps it.
+    let ck2 = dir.path().join("ck2.json").display().to_string();
+    let default_schedule = |gens: &str, resume: bool| {
+        let mut v = vec![
+            "tune",
+            "networks/biped.snn",
+            "--population",
+            "4",
+            "--duration",
+            "0.2",
+            "--assist",
+            "100",
+            "--threads",
+            "1",
+            "--quiet",
+            "--checkpoint",
+            &ck2,
+            "-o",
+            &out_file,
+            "--generations",
+            gens,
+        ];
+        if resume {
+            v.push("--resume");
+        }
+        spinal(&v)
+    };
+    let out = default_schedule("2", false);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let out = default_schedule("4", true);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let tuned = std::fs::read_to_string(&out_file).unwrap();
+    assert!(tuned.contains("annealed to 0 by generation 1,"), "{tuned}");
 }

@@ -10,6 +10,7 @@ use crate::sim::{
 };
 use crate::tune::cmaes::{default_population, Cmaes, CmaesState};
 use crate::tune::cost::Stages;
+use crate::tune::schedule::{assist_at, perturbed};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use spinal_body::{BodyConfig, Terrain};
@@ -231,7 +232,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
             a.assist
         ));
     }
-    let anneal = if a.assist > 0.0 {
+    let mut anneal = if a.assist > 0.0 {
         a.anneal.unwrap_or(a.generations / 2)
     } else {
         0
@@ -337,6 +338,11 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 "{}: the checkpoint is of another network (hash or tunables differ)",
                 a.checkpoint.display()
             ));
+        }
+        // Without --anneal a resumed search keeps its own schedule (its default was half
+        // of the --generations it started with).
+        if a.anneal.is_none() && a.assist > 0.0 {
+            anneal = ck.anneal;
         }
         if ck.assist != a.assist || ck.anneal != anneal {
             return Err(format!(
@@ -491,6 +497,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         a,
         es.state(),
         cost,
+        anneal,
         wall_before,
     )?;
     eprintln!(
@@ -512,44 +519,6 @@ fn run_inner(a: &Args) -> Result<(), String> {
     Ok(())
 }
 
-/// `--perturb`: `k` launch speeds for generation `g`, each drawn uniformly within
-/// [`PERTURB_MPS`] of one of `bodies`' launch speeds; the same seed and generation give the
-/// same draws (a resumed search scores as an uninterrupted one).
-fn perturbed(bodies: &[BodyConfig], k: usize, seed: u64, g: u64) -> Vec<BodyConfig> {
-    let mut state = seed ^ g.wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    let mut unit = || {
-        // splitmix64
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        (z ^ (z >> 31)) as f64 / u64::MAX as f64
-    };
-    let mut out = Vec::with_capacity(bodies.len() * k);
-    for b in bodies {
-        for _ in 0..k {
-            let mut c = b.clone();
-            c.launch.forward_velocity =
-                (b.launch.forward_velocity + PERTURB_MPS * (2.0 * unit() - 1.0)).max(0.0);
-            out.push(c);
-        }
-    }
-    out
-}
-
-/// Half-width of the `--perturb` launch-speed draws, m/s.
-const PERTURB_MPS: f64 = 0.1;
-
-/// The curriculum's pitch assist in generation `g`: `kp0` falling linearly to 0 at
-/// generation `anneal`, and 0 from then on.
-fn assist_at(kp0: f64, anneal: u64, g: u64) -> f64 {
-    if anneal == 0 || g >= anneal {
-        0.0
-    } else {
-        kp0 * (1.0 - g as f64 / anneal as f64)
-    }
-}
-
 #[allow(clippy::too_many_arguments)]
 fn write_tuned(
     file: &Path,
@@ -559,6 +528,7 @@ fn write_tuned(
     a: &Args,
     st: &CmaesState,
     cost: f64,
+    anneal: u64,
     wall: f64,
 ) -> Result<(), String> {
     let mut sources = spinal_syntax::source::SourceMap::new();
@@ -598,8 +568,7 @@ fn write_tuned(
         if a.assist > 0.0 {
             format!(
                 "curriculum: pelvis pitch assist {} N m/rad annealed to 0 by generation {}, unaided after; ",
-                a.assist,
-                a.anneal.unwrap_or(a.generations / 2)
+                a.assist, anneal
             )
         } else {
             String::new()
@@ -615,36 +584,4 @@ fn write_tuned(
     let mut text = header;
     text.push_str(&texts[0]);
     crate::cli::write_atomic(out, text.as_bytes())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::assist_at;
-
-    #[test]
-    fn perturbed_launches_are_seeded_and_within_range() {
-        let b = vec![spinal_body::BodyConfig::default()];
-        let v = |seed, g| -> Vec<f64> {
-            super::perturbed(&b, 4, seed, g)
-                .iter()
-                .map(|c| c.launch.forward_velocity)
-                .collect()
-        };
-        let base = b[0].launch.forward_velocity;
-        assert_eq!(v(1, 7), v(1, 7));
-        assert_ne!(v(1, 7), v(1, 8));
-        assert_ne!(v(1, 7), v(2, 7));
-        assert!(v(1, 7)
-            .iter()
-            .all(|x| (x - base).abs() <= super::PERTURB_MPS));
-    }
-
-    #[test]
-    fn the_assist_anneals_to_zero_and_stays_there() {
-        assert_eq!(assist_at(100.0, 10, 0), 100.0);
-        assert_eq!(assist_at(100.0, 10, 5), 50.0);
-        assert_eq!(assist_at(100.0, 10, 10), 0.0);
-        assert_eq!(assist_at(100.0, 10, 11), 0.0);
-        assert_eq!(assist_at(100.0, 0, 0), 0.0);
-    }
 }
