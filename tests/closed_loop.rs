@@ -265,8 +265,8 @@ fn run_entrainment_compares_intact_and_cut_afferents() {
     let e: serde_json::Value = serde_json::from_str(&text).unwrap();
     let runs = e["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 2);
-    assert_eq!(runs[0]["condition"], "afferents intact");
-    assert_eq!(runs[1]["condition"], "heel and toe afferents cut");
+    assert_eq!(runs[0]["condition"], "intact");
+    assert_eq!(runs[1]["condition"], "heel+toe cut");
     // The intact run is the run itself: the same outcome as summary.json.
     let s = summary_of(dir.path());
     assert_eq!(runs[0]["walked_s"], s["walked_s"]);
@@ -278,7 +278,7 @@ fn run_entrainment_compares_intact_and_cut_afferents() {
     }
     let svg = std::fs::read_to_string(dir.path().join("entrainment.svg")).unwrap();
     roxmltree::Document::parse(&svg).expect("entrainment.svg is XML");
-    assert!(svg.contains("rg[L] (heel and toe afferents cut)"));
+    assert!(svg.contains("rg[L] (heel+toe cut)"));
 }
 
 #[test]

@@ -367,9 +367,9 @@ fn entrainment(
     }
     let cut = cut_sensors(&["heel_contact".to_string(), "toe_contact".to_string()])?;
     let conditions = [
-        ("afferents intact", Lesion::default()),
+        ("intact", Lesion::default()),
         (
-            "heel and toe afferents cut",
+            "heel+toe cut",
             Lesion {
                 cut_sensors: cut,
                 silence_motors: false,

@@ -10,7 +10,7 @@ use super::Spike;
 /// One of the runs compared.
 #[derive(Clone, Copy, Debug)]
 pub struct EntrainmentRun<'a> {
-    /// Legend label ("afferents intact").
+    /// Legend label ("intact"), short enough for the legend and the raster rows.
     pub label: &'a str,
     /// Sample times, s.
     pub t: &'a [f64],
