@@ -154,14 +154,12 @@ impl Problem<'_> {
     fn rollout(
         &self,
         ck: &spinal_net::CompiledKernel,
+        wiring: &crate::sim::Wiring,
         body: &BodyConfig,
         terrain: &Terrain,
         assist: f64,
     ) -> f64 {
-        let Ok(wiring) = crate::sim::Wiring::from_compiled(ck) else {
-            return WORST.cost();
-        };
-        let Ok(mut lp) = ClosedLoop::new(&ck.spec, wiring, body, terrain) else {
+        let Ok(mut lp) = ClosedLoop::new(&ck.spec, wiring.clone(), body, terrain) else {
             return WORST.cost();
         };
         lp.set_pitch_assist(assist);
@@ -185,8 +183,8 @@ impl Problem<'_> {
         Stages::of(&out, &gait, self.duration).cost()
     }
 
-    /// Mean cost over the terrains and launches. The candidate is compiled, and its fictive
-    /// rhythm checked, once: neither depends on the condition.
+    /// Mean cost over the terrains and launches. The candidate is compiled and wired, and its
+    /// fictive rhythm checked, once: none of it depends on the condition.
     fn cost(&self, u: &[f64], assist: f64, bodies: &[BodyConfig]) -> f64 {
         let Ok(ck) = spinal_net::compile_with(self.checked, &self.si(u)) else {
             return WORST.cost();
@@ -197,11 +195,14 @@ impl Problem<'_> {
                 _ => return WORST.cost(),
             }
         }
+        let Ok(wiring) = crate::sim::Wiring::from_compiled(&ck) else {
+            return WORST.cost();
+        };
         let n = self.terrains.len() * bodies.len();
         self.terrains
             .iter()
             .flat_map(|t| bodies.iter().map(move |b| (t, b)))
-            .map(|(t, b)| self.rollout(&ck, b, t, assist))
+            .map(|(t, b)| self.rollout(&ck, &wiring, b, t, assist))
             .sum::<f64>()
             / n as f64
     }
@@ -420,16 +421,18 @@ fn run_inner(a: &Args) -> Result<(), String> {
     while es.state().generation < a.generations {
         let g = es.state().generation;
         let assist = assist_at(a.assist, anneal, g);
-        let bodies = if a.perturb > 0 {
-            perturbed(&problem.bodies, a.perturb, es.state().seed, g)
+        let drawn;
+        let bodies: &[BodyConfig] = if a.perturb > 0 {
+            drawn = perturbed(&problem.bodies, a.perturb, es.state().seed, g);
+            &drawn
         } else {
-            problem.bodies.clone()
+            &problem.bodies
         };
         let mut worst = 0usize;
         let gen_best = es.step(|xs| {
             let costs: Vec<f64> = pool.install(|| {
                 xs.par_iter()
-                    .map(|x| problem.cost(x, assist, &bodies))
+                    .map(|x| problem.cost(x, assist, bodies))
                     .collect()
             });
             worst = costs.iter().filter(|&&c| c >= WORST.cost()).count();
