@@ -295,32 +295,76 @@ fn tune_refuses_an_unknown_neuron_to_keep_alternating() {
     assert!(err.contains("--alternate rg[X]: no such neuron"), "{err}");
 }
 
+/// `spinal tune networks/biped.snn` with `extra`, one thread, quiet, writing `ck` and `out`.
+fn tune_args<'a>(ck: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut v = vec!["tune", "networks/biped.snn"];
+    v.extend_from_slice(extra);
+    v.extend_from_slice(&["--threads", "1", "--quiet", "--checkpoint", ck, "-o", out]);
+    v
+}
+
+#[test]
+fn tune_output_is_never_worse_than_its_start() {
+    let dir = tmp();
+    let ck = dir.path().join("ck.json").display().to_string();
+    let out_file = dir.path().join("tuned.snn").display().to_string();
+    // A wide step from a walking network: most candidates fall sooner than the start.
+    let out = spinal(&tune_args(
+        &ck,
+        &out_file,
+        &[
+            "--generations",
+            "1",
+            "--population",
+            "4",
+            "--sigma",
+            "0.5",
+            "--duration",
+            "1.5",
+            "--seed",
+            "3",
+        ],
+    ));
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let err = stderr(&out);
+    let number_after = |tag: &str| -> f64 {
+        let rest = &err[err
+            .find(tag)
+            .unwrap_or_else(|| panic!("no `{tag}` in {err}"))
+            + tag.len()..];
+        rest.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let start = number_after("start: cost ");
+    let best = number_after("best cost ");
+    assert!(
+        best <= start,
+        "best {best} is worse than the start {start}\n{err}"
+    );
+}
+
 #[test]
 fn tune_writes_checks_and_resumes_only_the_same_search() {
     let dir = tmp();
     let ck = dir.path().join("ck.json").display().to_string();
     let out_file = dir.path().join("tuned.snn").display().to_string();
-    let base = [
-        "tune",
-        "networks/biped.snn",
-        "--population",
-        "4",
-        "--duration",
-        "0.3",
-        "--launch-speeds",
-        "1.1,1.3",
-        "--assist",
-        "100",
-        "--anneal",
-        "1",
-        "--threads",
-        "1",
-        "--quiet",
-        "--checkpoint",
+    let base = tune_args(
         &ck,
-        "-o",
         &out_file,
-    ];
+        &[
+            "--population",
+            "4",
+            "--duration",
+            "0.3",
+            "--launch-speeds",
+            "1.1,1.3",
+            "--body",
+            "networks/biped.body.toml",
+            "--assist",
+            "100",
+            "--anneal",
+            "1",
+        ],
+    );
     let with = |extra: &[&str]| {
         let mut v: Vec<&str> = base.to_vec();
         v.extend_from_slice(extra);
@@ -330,6 +374,8 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
     assert_eq!(code(&out), 0, "{}", stderr(&out));
     let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
     assert!(tuned.contains("--launch-speeds 1.1,1.3"), "{tuned}");
+    // The body is part of the search: the same values walk differently in another one.
+    assert!(tuned.contains("--body networks/biped.body.toml"), "{tuned}");
     assert!(
         tuned.contains("curriculum: pelvis pitch assist 100"),
         "{tuned}"
@@ -345,6 +391,23 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
     let out = spinal(&other);
     assert_eq!(code(&out), 1);
     assert!(stderr(&out).contains("--launch-speeds"), "{}", stderr(&out));
+    // So is the same search in another body (here: one joint limit changed).
+    let body = std::fs::read_to_string("networks/biped.body.toml").expect("body file");
+    let other_body = dir.path().join("other.body.toml");
+    let changed = body.replacen("hip_deg = [-40.0,", "hip_deg = [-35.0,", 1);
+    assert_ne!(changed, body, "the hip limit line moved");
+    std::fs::write(&other_body, changed).expect("write body");
+    let other_body = other_body.display().to_string();
+    let mut other: Vec<&str> = base.to_vec();
+    let i = other
+        .iter()
+        .position(|a| *a == "networks/biped.body.toml")
+        .unwrap();
+    other[i] = &other_body;
+    other.extend_from_slice(&["--generations", "4", "--resume"]);
+    let out = spinal(&other);
+    assert_eq!(code(&out), 1);
+    assert!(stderr(&out).contains("--body"), "{}", stderr(&out));
     // An assist that never ends leaves no unaided generation to take the result from.
     let out = with(&["--generations", "1"]);
     assert_eq!(code(&out), 1);

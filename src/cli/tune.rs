@@ -102,6 +102,10 @@ struct Checkpoint {
     #[serde(default)]
     perturb: usize,
     duration: f64,
+    /// Digest of the body the rollouts ran in (`--body` or the built-in one); empty in
+    /// checkpoints written before it was recorded, which resume in any body.
+    #[serde(default)]
+    body: String,
     /// The curriculum's initial pitch assist and the generation it ends (0, 0: none).
     #[serde(default)]
     assist: f64,
@@ -168,6 +172,7 @@ impl Problem<'_> {
             record_every: 10,
             pose_every: 0,
             probes: Vec::new(),
+            after_fall: false,
         };
         let Ok(out) = lp.run(&opts, &mut |_| {}) else {
             return WORST.cost();
@@ -261,6 +266,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         return Err("--terrains: give at least one terrain".into());
     }
     let body = body_config(a.body.as_deref())?;
+    let body_id = body_digest(&body);
     let mut bodies = Vec::new();
     for &v in &a.launch_speeds {
         if !(v.is_finite() && (0.0..=5.0).contains(&v)) {
@@ -369,6 +375,12 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 ck.duration
             ));
         }
+        if !ck.body.is_empty() && ck.body != body_id {
+            return Err(format!(
+                "{}: the checkpoint's rollouts ran in another body; resume with the same --body",
+                a.checkpoint.display()
+            ));
+        }
         (
             Cmaes::from_state(ck.cmaes).map_err(|e| format!("{}: {e}", a.checkpoint.display()))?,
             ck.wall_s,
@@ -388,7 +400,16 @@ fn run_inner(a: &Args) -> Result<(), String> {
             .population
             .unwrap_or_else(|| default_population(x0.len()))
             .max(2);
-        (Cmaes::new(&x0, a.sigma, lambda, seed), 0.0)
+        let mut es = Cmaes::new(&x0, a.sigma, lambda, seed);
+        // The start is scored too when it can be compared with what the search finds (no
+        // assist in the first generation, fixed launches), so the output is never worse
+        // than the input: refining a walking network cannot lose it.
+        if assist_at(a.assist, anneal, 0) == 0.0 && a.perturb == 0 {
+            let c = problem.cost(&x0, 0.0, &problem.bodies);
+            eprintln!("start: cost {c:.3}");
+            es.consider(&x0, c);
+        }
+        (es, 0.0)
     };
 
     let pool = rayon::ThreadPoolBuilder::new()
@@ -450,6 +471,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
             launch_speeds: a.launch_speeds.clone(),
             perturb: a.perturb,
             duration: a.duration,
+            body: body_id.clone(),
             assist: a.assist,
             anneal,
             wall_s: wall,
@@ -522,6 +544,43 @@ fn run_inner(a: &Args) -> Result<(), String> {
     Ok(())
 }
 
+/// A digest of every number of a body: a resumed search must run in the body it started in,
+/// and a body file (or the built-in body) may change between the two.
+fn body_digest(body: &BodyConfig) -> String {
+    use sha2::{Digest, Sha256};
+    let d = Sha256::digest(format!("{body:?}").as_bytes());
+    let hex: String = d.iter().map(|b| format!("{b:02x}")).collect();
+    format!("sha256:{hex}")
+}
+
+/// The command line that reproduces a search: the file and every option that changes what
+/// is searched or how it is scored (the body among them: the same values walk differently
+/// in another body).
+fn search_flags(file: &Path, a: &Args, seed: u64) -> String {
+    let mut f = format!(
+        "{} --generations {} --seed {} --duration {} --terrains {}",
+        file.display(),
+        a.generations,
+        seed,
+        a.duration,
+        a.terrains
+    );
+    if let Some(body) = &a.body {
+        f += &format!(" --body {}", body.display());
+    }
+    if !a.launch_speeds.is_empty() {
+        let v: Vec<String> = a.launch_speeds.iter().map(f64::to_string).collect();
+        f += &format!(" --launch-speeds {}", v.join(","));
+    }
+    if a.perturb > 0 {
+        f += &format!(" --perturb {}", a.perturb);
+    }
+    if !a.alternate.is_empty() {
+        f += &format!(" --alternate '{}'", a.alternate.join(","));
+    }
+    f
+}
+
 #[allow(clippy::too_many_arguments)]
 fn write_tuned(
     file: &Path,
@@ -549,23 +608,8 @@ fn write_tuned(
         }
     }
     let header = format!(
-        "// Tuned by: spinal tune {} --generations {} --seed {} --duration {} --terrains {}{} (population {}, sigma0 {})\n\
-         // {}{} evaluations, {:.0} s wall time, {}.\n",
-        file.display(),
-        a.generations,
-        st.seed,
-        a.duration,
-        a.terrains,
-        if a.launch_speeds.is_empty() {
-            String::new()
-        } else {
-            let v: Vec<String> = a.launch_speeds.iter().map(f64::to_string).collect();
-            format!(" --launch-speeds {}", v.join(","))
-        } + &if a.perturb > 0 {
-            format!(" --perturb {}", a.perturb)
-        } else {
-            String::new()
-        },
+        "// Tuned by: spinal tune {} (population {}, sigma0 {})\n// {}{} evaluations, {:.0} s wall time, {}.\n",
+        search_flags(file, a, st.seed),
         st.lambda,
         a.sigma,
         if a.assist > 0.0 {

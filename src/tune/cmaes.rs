@@ -219,6 +219,21 @@ impl Cmaes {
         self.state.best = None;
     }
 
+    /// Records a point scored outside [`Cmaes::ask`] (the start of a search) as the best
+    /// when it beats the best so far; the distribution does not move.
+    pub fn consider(&mut self, x: &[f64], cost: f64) {
+        if x.len() == self.state.dim
+            && !cost.is_nan()
+            && self.state.best.as_ref().is_none_or(|b| cost < b.cost)
+        {
+            self.state.best = Some(Best {
+                x: x.to_vec(),
+                cost,
+                generation: self.state.generation,
+            });
+        }
+    }
+
     /// The best point seen (unit coordinates) and its cost.
     #[must_use]
     pub fn best(&self) -> Option<&Best> {
@@ -511,6 +526,26 @@ mod tests {
         let mut s = es.state().clone();
         s.sigma = f64::NAN;
         assert!(Cmaes::from_state(s).is_err());
+    }
+
+    #[test]
+    fn a_considered_start_is_kept_until_beaten() {
+        let mut es = Cmaes::new(&[0.5; 2], 0.25, 6, 1);
+        let mean_before = es.state().mean.clone();
+        let start = [0.75, 0.75];
+        es.consider(&start, sphere(&start));
+        assert_eq!(es.best().unwrap().x, start);
+        assert_eq!(
+            es.state().mean,
+            mean_before,
+            "considering does not move the search"
+        );
+        // A worse point and a NaN do not replace it; the optimum does.
+        es.consider(&[1.0, 1.0], sphere(&[1.0, 1.0]));
+        es.consider(&[0.2, 0.3], f64::NAN);
+        assert_eq!(es.best().unwrap().x, start);
+        es.consider(&[0.2, 0.3], sphere(&[0.2, 0.3]));
+        assert_eq!(es.best().unwrap().x, [0.2, 0.3]);
     }
 
     #[test]
