@@ -168,8 +168,10 @@ fn fictive_rhythm_with_sensors_silent() {
     );
 }
 
+/// The paper's entrainment result over 10 s: with its heel and toe afferents the network
+/// walks the biped (and its rhythm generator alternates), without them the rhythm goes on
+/// but the biped falls.
 #[test]
-#[ignore = "networks/biped.snn does not walk yet: with its current values the biped falls after about 8 s (README, where it stands; `spinal run --entrainment` measures both conditions); this asserts the paper's entrainment result and must pass once it walks"]
 fn entrainment_contact_afferents_make_the_difference() {
     let ck = biped_network();
     let probes = vec![probe(&ck, "rg[L]"), probe(&ck, "rg[R]")];
@@ -271,7 +273,12 @@ fn run_entrainment_compares_intact_and_cut_afferents() {
     let s = summary_of(dir.path());
     assert_eq!(runs[0]["walked_s"], s["walked_s"]);
     assert_eq!(runs[0]["fell"], s["fell"]);
-    // The cut run loses the contact afferents, not the rhythm generator: it still spikes.
+    // The paper's entrainment result: with its contact afferents the network walks the
+    // biped; without them the biped falls, but the network runs on past the fall and its
+    // rhythm generator still alternates (a fictive rhythm).
+    assert_eq!(runs[0]["fell"], false, "{}", runs[0]);
+    assert_eq!(runs[1]["fell"], true, "{}", runs[1]);
+    assert_eq!(runs[1]["rg_alternates"], true, "{}", runs[1]);
     for r in runs {
         let n = r["rg_spikes"].as_array().unwrap();
         assert!(n.iter().all(|k| k.as_u64().unwrap() > 0), "{r}");

@@ -381,9 +381,12 @@ fn entrainment(
         let mut lp = ClosedLoop::new(&p.compiled.spec, p.wiring.clone(), body, terrain)
             .map_err(|e| format!("{}: {e}", a.file.display()))?;
         lp.set_lesion(lesion);
+        // After a fall the network runs on with the body on the ground: the cut condition
+        // falls within a step, and its fictive rhythm is what the comparison is about.
         let opts = RunOptions {
             duration,
             probes: rg.clone(),
+            after_fall: true,
             ..RunOptions::default()
         };
         let out = lp

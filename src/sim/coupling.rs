@@ -91,6 +91,10 @@ pub struct RunOptions {
     pub pose_every: u32,
     /// Neurons whose potentials are recorded and whose spike times are kept.
     pub probes: Vec<(String, NeuronId)>,
+    /// Go on after a fall to the full duration, the body lying where it fell, so that the
+    /// network's own rhythm stays in the trace (the entrainment comparison). The outcome's
+    /// `walked_s` and `x_end` are still those at the fall.
+    pub after_fall: bool,
 }
 
 impl Default for RunOptions {
@@ -100,6 +104,7 @@ impl Default for RunOptions {
             record_every: 10,
             pose_every: 50,
             probes: Vec::new(),
+            after_fall: false,
         }
     }
 }
@@ -354,7 +359,8 @@ impl ClosedLoop {
         let t0 = self.body.time();
         self.record(&mut trace, &probe_ids, pose_every > 0);
         contacts.push(self.body.time(), &self.body);
-        let mut fell = false;
+        // The time and pelvis position of the first fall.
+        let mut fell_at: Option<(f64, f64)> = None;
         let per_second = (1.0 / dt).round().max(1.0) as u64;
         for k in 1..=total {
             let track = !probe_ids.is_empty();
@@ -379,26 +385,29 @@ impl ClosedLoop {
             )
             .map_err(SimError::Diverged)?;
             contacts.push(self.body.time(), &self.body);
-            let fallen = self.body.fallen();
-            if k % record_every == 0 || fallen || k == total {
-                let pose = pose_every > 0 && (k % pose_every == 0 || fallen || k == total);
+            let falls_now = fell_at.is_none() && self.body.fallen();
+            if k % record_every == 0 || falls_now || k == total {
+                let pose = pose_every > 0 && (k % pose_every == 0 || falls_now || k == total);
                 self.record(&mut trace, &probe_ids, pose);
             }
             if k % per_second == 0 {
                 progress(self.body.time() - t0);
             }
-            if fallen {
-                fell = true;
-                break;
+            if falls_now {
+                fell_at = Some((self.body.time(), self.body.pelvis().0));
+                if !opts.after_fall {
+                    break;
+                }
             }
         }
         trace.probe_spikes = probe_spikes;
+        let (t_end, x_end) = fell_at.unwrap_or((self.body.time(), self.body.pelvis().0));
         Ok(Outcome {
-            fell,
-            walked_s: self.body.time() - t0,
+            fell: fell_at.is_some(),
+            walked_s: t_end - t0,
             wall_s: start.elapsed().as_secs_f64(),
             x_start,
-            x_end: self.body.pelvis().0,
+            x_end,
             trace,
             contacts,
         })
