@@ -1,4 +1,4 @@
-//! The closed loop on `networks/biped.snn`: lesions, determinism, entrainment, and the
+//! The closed loop on `networks/biped.snn`: the 30 s walk, lesions, determinism, entrainment, and the
 //! `spinal run` contract (files, exit codes, interface errors).
 
 use spinal::sim::{
@@ -166,6 +166,17 @@ fn fictive_rhythm_with_sensors_silent() {
         l.len(),
         r.len()
     );
+}
+
+/// The headline: the shipped network walks the biped the 30 s of `spinal run` on flat
+/// ground, and walks rather than stands (at least half the target speed on average).
+#[test]
+fn biped_walks_30_s_on_flat_ground() {
+    let ck = biped_network();
+    let out = run(&ck, Lesion::default(), 30.0, Vec::new());
+    assert!(!out.fell, "fell after {} s", out.walked_s);
+    let speed = (out.x_end - out.x_start) / out.walked_s;
+    assert!(speed >= 0.6, "mean speed {speed} m/s");
 }
 
 /// The paper's entrainment result over 10 s: with its heel and toe afferents the network
