@@ -406,6 +406,7 @@ fn entrainment(
             t: &o.trace.time,
             x,
             spikes: &o.trace.probe_spikes,
+            fell_at: o.fell.then_some(o.walked_s),
         })
         .collect();
     let neurons: Vec<String> = rg.iter().map(|(n, _)| n.clone()).collect();

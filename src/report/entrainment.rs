@@ -18,6 +18,8 @@ pub struct EntrainmentRun<'a> {
     pub x: &'a [f64],
     /// Spike times (s) of the rhythm generator's neurons, one slice per neuron.
     pub spikes: &'a [Vec<f64>],
+    /// When the body fell, s (the run may go on after it: the network keeps its rhythm).
+    pub fell_at: Option<f64>,
 }
 
 /// Renders the comparison: a line plot of the pelvis position of every run (on the time axis
@@ -41,10 +43,18 @@ pub fn entrainment_svg(title: &str, neurons: &[String], runs: &[EntrainmentRun<'
                 .collect()
         })
         .collect();
-    let lines: Vec<Line<'_>> = runs
+    // The legend says when a body fell: its position line goes on, lying where it fell.
+    let labels: Vec<String> = runs
+        .iter()
+        .map(|r| match r.fell_at {
+            Some(t) => format!("{} (fell at {t:.1} s)", r.label),
+            None => r.label.to_string(),
+        })
+        .collect();
+    let lines: Vec<Line<'_>> = labels
         .iter()
         .zip(&padded)
-        .map(|(r, y)| Line { label: r.label, y })
+        .map(|(label, y)| Line { label, y })
         .collect();
     let top = line_plot_svg(&LinePlot {
         title,

@@ -43,10 +43,17 @@ pub fn line_plot_svg(p: &LinePlot<'_>) -> String {
     let mut y_ext = extent(p.lines.iter().flat_map(|l| l.y.iter())).unwrap_or((0.0, 1.0));
     let pad = (y_ext.1 - y_ext.0).abs().max(1e-9) * 0.05;
     y_ext = (y_ext.0 - pad, y_ext.1 + pad);
+    // The legend's column grows with its longest label (about 6.5 px a character at 11 px)
+    // rather than letting the label run off the page; the frame gives up the width.
+    let right = p
+        .lines
+        .iter()
+        .map(|l| 48.0 + 6.5 * l.label.chars().count() as f64)
+        .fold(RIGHT, f64::max);
     let frame = Frame::new(
         LEFT,
         TOP,
-        WIDTH - LEFT - RIGHT,
+        WIDTH - LEFT - right,
         HEIGHT - TOP - BOTTOM,
         x_ext,
         y_ext,

@@ -458,12 +458,14 @@ fn entrainment_stacks_both_runs_and_labels_every_row() {
             t: &t,
             x: &x,
             spikes: &spikes,
+            fell_at: None,
         },
         EntrainmentRun {
             label: "contact afferents cut",
             t: t_cut,
             x: x_cut,
             spikes: &spikes,
+            fell_at: Some(0.39),
         },
     ];
     let a = entrainment_svg("entrainment", &neurons, &runs);
@@ -484,7 +486,7 @@ fn entrainment_stacks_both_runs_and_labels_every_row() {
     let labels = texts(&doc);
     for want in [
         "afferents intact",
-        "contact afferents cut",
+        "contact afferents cut (fell at 0.4 s)",
         "rg[L] (afferents intact)",
         "rg[R] (contact afferents cut)",
         "pelvis forward position (m)",
