@@ -4,7 +4,9 @@
 use spinal::sim::{
     alternates, fictive_spikes, ClosedLoop, Lesion, Outcome, RunOptions, Summary, Wiring,
 };
-use spinal_body::{BodyConfig, SensorId, Side, Terrain};
+use spinal_body::{
+    BodyConfig, SensorId, Side, Terrain, DEFAULT_OBSTACLE_DISTANCE, OBSTACLE_LENGTH,
+};
 use spinal_kernel::{Kernel, NetworkSpec, NeuronId, NeuronSpec};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -37,9 +39,18 @@ fn run(
     duration: f64,
     probes: Vec<(String, NeuronId)>,
 ) -> Outcome {
+    run_on(ck, &Terrain::flat(), lesion, duration, probes)
+}
+
+fn run_on(
+    ck: &spinal_net::CompiledKernel,
+    terrain: &Terrain,
+    lesion: Lesion,
+    duration: f64,
+    probes: Vec<(String, NeuronId)>,
+) -> Outcome {
     let wiring = Wiring::from_compiled(ck).unwrap();
-    let mut lp =
-        ClosedLoop::new(&ck.spec, wiring, &BodyConfig::default(), &Terrain::flat()).unwrap();
+    let mut lp = ClosedLoop::new(&ck.spec, wiring, &BodyConfig::default(), terrain).unwrap();
     lp.set_lesion(lesion);
     let opts = RunOptions {
         duration,
@@ -177,6 +188,28 @@ fn biped_walks_30_s_on_flat_ground() {
     assert!(!out.fell, "fell after {} s", out.walked_s);
     let speed = (out.x_end - out.x_start) / out.walked_s;
     assert!(speed >= 0.6, "mean speed {speed} m/s");
+}
+
+/// Over the paper's 45 mm obstacle (at 1.5 m) and on for 10 s after the pelvis has passed
+/// its far edge.
+#[test]
+fn biped_walks_over_the_obstacle_and_on_for_10_s() {
+    let ck = biped_network();
+    let terrain: Terrain = "obstacle".parse().unwrap();
+    let out = run_on(&ck, &terrain, Lesion::default(), 30.0, Vec::new());
+    let passed = out
+        .trace
+        .time
+        .iter()
+        .zip(&out.trace.pelvis)
+        .find(|(_, p)| p[0] > DEFAULT_OBSTACLE_DISTANCE + OBSTACLE_LENGTH)
+        .map(|(&t, _)| t)
+        .expect("the pelvis reaches the obstacle");
+    assert!(
+        out.walked_s >= passed + 10.0,
+        "passed the obstacle at {passed} s, fell at {} s",
+        out.walked_s
+    );
 }
 
 /// The paper's entrainment result over 10 s: with its heel and toe afferents the network
