@@ -44,12 +44,14 @@ pub fn line_plot_svg(p: &LinePlot<'_>) -> String {
     let pad = (y_ext.1 - y_ext.0).abs().max(1e-9) * 0.05;
     y_ext = (y_ext.0 - pad, y_ext.1 + pad);
     // The legend's column grows with its longest label (about 6.5 px a character at 11 px)
-    // rather than letting the label run off the page; the frame gives up the width.
+    // rather than letting the label run off the page; the frame gives up the width, but
+    // keeps at least half of the figure.
     let right = p
         .lines
         .iter()
         .map(|l| 48.0 + 6.5 * l.label.chars().count() as f64)
-        .fold(RIGHT, f64::max);
+        .fold(RIGHT, f64::max)
+        .min(0.5 * WIDTH);
     let frame = Frame::new(
         LEFT,
         TOP,

@@ -403,6 +403,47 @@ fn line_plots_are_valid_and_labelled() {
 }
 
 #[test]
+fn legend_labels_stay_on_the_page() {
+    let t = [0.0, 1.0];
+    let y = [0.0, 1.0];
+    // Where each label's text starts, and how wide the page is.
+    let legend_x = |label: &str| -> (f64, f64) {
+        let svg = line_plot_svg(&LinePlot {
+            title: "",
+            x_label: "",
+            y_label: "",
+            x: &t,
+            lines: &[Line { label, y: &y }],
+        });
+        let doc = parse(&svg);
+        let width = doc
+            .root_element()
+            .attribute("width")
+            .unwrap()
+            .parse()
+            .unwrap();
+        let x = doc
+            .descendants()
+            .find(|n| n.has_tag_name("text") && n.text() == Some(label))
+            .and_then(|n| n.attribute("x")?.parse().ok())
+            .unwrap();
+        (x, width)
+    };
+    let short = legend_x("intact");
+    let long_label = "heel+toe cut (fell at 0.5 s)";
+    let long = legend_x(long_label);
+    // A long label moves the legend left, far enough for its characters (~6.5 px each).
+    assert!(long.0 < short.0, "{long:?} vs {short:?}");
+    assert!(
+        long.0 + 6.5 * long_label.len() as f64 <= long.1 + 1e-9,
+        "{long:?}"
+    );
+    // An absurd one cannot take more than half of the figure from the plot.
+    let absurd = legend_x(&"x".repeat(500));
+    assert!(absurd.0 >= 0.5 * absurd.1, "{absurd:?}");
+}
+
+#[test]
 fn report_page_is_self_contained() {
     let summary = json!({
         "fell": false,
