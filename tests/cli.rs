@@ -384,30 +384,28 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
     // The same search goes on; another one is refused, naming what differs.
     let out = with(&["--generations", "3", "--resume"]);
     assert_eq!(code(&out), 0, "{}", stderr(&out));
-    let mut other: Vec<&str> = base.to_vec();
-    let i = other.iter().position(|a| *a == "1.1,1.3").unwrap();
-    other[i] = "1.2";
-    other.extend_from_slice(&["--generations", "4", "--resume"]);
-    let out = spinal(&other);
-    assert_eq!(code(&out), 1);
-    assert!(stderr(&out).contains("--launch-speeds"), "{}", stderr(&out));
+    // Resuming with one argument of `base` changed is refused, naming the option.
+    let refused = |from: &str, to: &str, option: &str| {
+        let mut other: Vec<&str> = base.to_vec();
+        let i = other.iter().position(|a| *a == from).unwrap();
+        other[i] = to;
+        other.extend_from_slice(&["--generations", "4", "--resume"]);
+        let out = spinal(&other);
+        assert_eq!(code(&out), 1);
+        assert!(stderr(&out).contains(option), "{}", stderr(&out));
+    };
+    refused("1.1,1.3", "1.2", "--launch-speeds");
     // So is the same search in another body (here: one joint limit changed).
     let body = std::fs::read_to_string("networks/biped.body.toml").expect("body file");
     let other_body = dir.path().join("other.body.toml");
     let changed = body.replacen("hip_deg = [-40.0,", "hip_deg = [-35.0,", 1);
     assert_ne!(changed, body, "the hip limit line moved");
     std::fs::write(&other_body, changed).expect("write body");
-    let other_body = other_body.display().to_string();
-    let mut other: Vec<&str> = base.to_vec();
-    let i = other
-        .iter()
-        .position(|a| *a == "networks/biped.body.toml")
-        .unwrap();
-    other[i] = &other_body;
-    other.extend_from_slice(&["--generations", "4", "--resume"]);
-    let out = spinal(&other);
-    assert_eq!(code(&out), 1);
-    assert!(stderr(&out).contains("--body"), "{}", stderr(&out));
+    refused(
+        "networks/biped.body.toml",
+        &other_body.display().to_string(),
+        "--body",
+    );
     // An assist that never ends leaves no unaided generation to take the result from.
     let out = with(&["--generations", "1"]);
     assert_eq!(code(&out), 1);

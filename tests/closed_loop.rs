@@ -4,6 +4,7 @@
 use spinal::sim::{
     alternates, fictive_spikes, ClosedLoop, Lesion, Outcome, RunOptions, Summary, Wiring,
 };
+use spinal::tune::cost::MIN_WALKING_SPEED;
 use spinal_body::{
     BodyConfig, SensorId, Side, Terrain, DEFAULT_OBSTACLE_DISTANCE, OBSTACLE_LENGTH,
 };
@@ -180,14 +181,15 @@ fn fictive_rhythm_with_sensors_silent() {
 }
 
 /// The headline: the shipped network walks the biped the 30 s of `spinal run` on flat
-/// ground, and walks rather than stands (at least half the target speed on average).
+/// ground, and walks rather than stands (on average at least the speed the tuner credits
+/// as walking, half the target).
 #[test]
 fn biped_walks_30_s_on_flat_ground() {
     let ck = biped_network();
     let out = run(&ck, Lesion::default(), 30.0, Vec::new());
     assert!(!out.fell, "fell after {} s", out.walked_s);
     let speed = (out.x_end - out.x_start) / out.walked_s;
-    assert!(speed >= 0.6, "mean speed {speed} m/s");
+    assert!(speed >= MIN_WALKING_SPEED, "mean speed {speed} m/s");
 }
 
 /// Over the paper's 45 mm obstacle (at 1.5 m) and on for 10 s after the pelvis has passed
