@@ -190,6 +190,23 @@ fn biped_walks_30_s_on_flat_ground() {
     assert!(!out.fell, "fell after {} s", out.walked_s);
     let speed = (out.x_end - out.x_start) / out.walked_s;
     assert!(speed >= MIN_WALKING_SPEED, "mean speed {speed} m/s");
+    assert_steps_alternate(&out);
+}
+
+/// Walking, the legs take turns: after the launch, every stride of one leg (heel strike to
+/// heel strike) holds exactly one heel strike of the other. A gait metric that splits a
+/// stride in two, or a leg that hops, breaks this.
+fn assert_steps_alternate(out: &Outcome) {
+    let [l, r] = out.heel_strikes();
+    for (leg, other) in [(l, r), (r, l)] {
+        for w in leg.windows(2).filter(|w| w[0] > 2.0) {
+            let n = other.iter().filter(|&&t| w[0] < t && t < w[1]).count();
+            assert_eq!(
+                n, 1,
+                "{n} strikes of the other leg in the stride {w:?}: {l:?} / {r:?}"
+            );
+        }
+    }
 }
 
 /// Over the paper's 45 mm obstacle (at 1.5 m) and on for 10 s after the pelvis has passed

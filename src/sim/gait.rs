@@ -3,7 +3,9 @@
 //!
 //! * A **heel strike** is the heel contact force of a leg rising above 5 % of body weight
 //!   after having been below 1 % (hysteresis), at least 0.25 s after that leg's previous
-//!   strike (so a bouncing heel is one strike).
+//!   strike (so a bouncing heel is one strike), and only if the whole foot has been off the
+//!   ground (below 1 %) for at least 0.1 s since that strike: a heel that unloads in mid-stance while the toe carries the
+//!   weight and then loads again is not a new step (counted as one, it halved every stride).
 //! * A **stride** of a leg runs from one of its heel strikes to the next; strides shorter
 //!   than 0.3 s or longer than 3 s are not gait and are dropped. The first stride of each
 //!   leg is a launch transient and is dropped when the leg has more than one.
@@ -23,6 +25,9 @@ use std::path::{Path, PathBuf};
 const ON_FRACTION: f64 = 0.05;
 const OFF_FRACTION: f64 = 0.01;
 const MIN_STRIKE_INTERVAL: f64 = 0.25;
+/// The shortest time the whole foot must be off the ground for a swing: a foot rolling from
+/// heel to toe can unload both for a few milliseconds in mid-stance.
+const MIN_SWING: f64 = 0.1;
 const MIN_STRIDE: f64 = 0.3;
 const MAX_STRIDE: f64 = 3.0;
 
@@ -35,6 +40,10 @@ pub(crate) struct ContactLog {
     toe_ids: [SensorId; 2],
     heel_down: [bool; 2],
     foot_down: [bool; 2],
+    /// Whether the whole foot has been off the ground since the leg's last heel strike.
+    swung: [bool; 2],
+    /// When the whole foot last went below the off threshold, while it stays there.
+    lifted_at: [Option<f64>; 2],
     /// Heel-strike times per leg, s.
     pub(crate) strikes: [Vec<f64>; 2],
     /// Stance intervals per leg `[on, off)`, s; an open one has `off = +∞` until it closes.
@@ -51,6 +60,8 @@ impl ContactLog {
             toe_ids: [id("toe_contact", Side::L), id("toe_contact", Side::R)],
             heel_down: [true; 2],
             foot_down: [false; 2],
+            swung: [false; 2],
+            lifted_at: [None; 2],
             strikes: [Vec::new(), Vec::new()],
             stance: [Vec::new(), Vec::new()],
         }
@@ -75,11 +86,20 @@ impl ContactLog {
                 .last()
                 .copied()
                 .unwrap_or(f64::NEG_INFINITY);
-            if t - last >= MIN_STRIKE_INTERVAL {
+            if self.swung[leg] && t - last >= MIN_STRIKE_INTERVAL {
                 self.strikes[leg].push(t);
+                self.swung[leg] = false;
             }
         }
         let f = heel + toe;
+        if f < self.off {
+            let since = *self.lifted_at[leg].get_or_insert(t);
+            if t - since >= MIN_SWING {
+                self.swung[leg] = true;
+            }
+        } else {
+            self.lifted_at[leg] = None;
+        }
         if self.foot_down[leg] {
             if f < self.off {
                 self.foot_down[leg] = false;
@@ -359,6 +379,8 @@ mod tests {
             toe_ids: [id("toe_contact", Side::L), id("toe_contact", Side::R)],
             heel_down: [true; 2],
             foot_down: [false; 2],
+            swung: [false; 2],
+            lifted_at: [None; 2],
             strikes: [Vec::new(), Vec::new()],
             stance: [Vec::new(), Vec::new()],
         }
@@ -448,12 +470,49 @@ mod tests {
     #[test]
     fn bouncing_heel_is_one_strike() {
         let mut c = log();
-        for k in 0..200 {
+        // 0.2 s of swing, then a heel that bounces every 20 ms.
+        for k in 0..400 {
             let t = k as f64 * 0.001;
-            let heel = if (k / 20) % 2 == 0 { 0.0 } else { 100.0 };
+            let heel = if k < 200 || (k / 20) % 2 == 0 {
+                0.0
+            } else {
+                100.0
+            };
             c.observe(0, t, heel, 0.0);
         }
         assert_eq!(c.strikes[0].len(), 1);
+    }
+
+    /// The walker's own pattern: heel strike, the foot rolls on to the toe with both unloaded
+    /// for 5 ms, the heel loads again before toe-off, then swing. Period 1 s, stance 0.6 s.
+    #[test]
+    fn heel_reloading_in_mid_stance_is_not_a_new_stride() {
+        let mut c = log();
+        let mut tr = Trace::default();
+        for k in 0..=6000 {
+            let t = k as f64 * 0.001;
+            let ph = t.rem_euclid(1.0);
+            let heel = if ph < 0.25 || (0.4..0.5).contains(&ph) {
+                300.0
+            } else {
+                0.0
+            };
+            let toe = if (0.255..0.6).contains(&ph) {
+                300.0
+            } else {
+                0.0
+            };
+            c.observe(0, t, heel, toe);
+            if k % 10 == 0 {
+                tr.time.push(t);
+                tr.joint_angles.push([[0.0; 4]; 2]);
+                tr.contacts.push([[heel, toe], [0.0; 2]]);
+            }
+        }
+        assert_eq!(c.strikes[0].len(), 6, "{:?}", c.strikes[0]);
+        let m = metrics(&c, &tr, None);
+        assert!((m.stride_period_s.unwrap() - 1.0).abs() < 2e-3, "{m:?}");
+        assert!((m.stance_fraction.unwrap() - 0.595).abs() < 5e-3, "{m:?}");
     }
 
     #[test]
