@@ -9,7 +9,7 @@ use crate::sim::{
     alternates, fictive_spikes, ClosedLoop, GaitMetrics, GaitReference, RunOptions, Summary,
 };
 use crate::tune::cmaes::{default_population, Cmaes, CmaesState};
-use crate::tune::cost::Stages;
+use crate::tune::cost::{combine, Stages};
 use crate::tune::schedule::{assist_at, perturbed};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -41,7 +41,8 @@ pub(crate) struct Args {
     /// Simulated time of one rollout, s.
     #[arg(long, default_value_t = 10.0)]
     duration: f64,
-    /// Conditions every candidate is scored on, comma-separated terrains (mean cost).
+    /// Conditions every candidate is scored on, comma-separated terrains (mean cost; see
+    /// `--worst`).
     #[arg(long, default_value = "flat")]
     terrains: String,
     /// Launch speeds (m/s of the hip axis), comma-separated: every terrain is scored from
@@ -55,6 +56,10 @@ pub(crate) struct Args {
     /// sample (0: fixed launches).
     #[arg(long, default_value_t = 0)]
     perturb: usize,
+    /// Score a candidate by the mean of its worst condition's cost and its mean cost, instead
+    /// of the mean alone, so that the search cannot buy one terrain with another.
+    #[arg(long)]
+    worst: bool,
     /// Population size (default 4 + 3 ln n).
     #[arg(long)]
     population: Option<usize>,
@@ -101,6 +106,9 @@ struct Checkpoint {
     /// `--perturb`.
     #[serde(default)]
     perturb: usize,
+    /// `--worst`.
+    #[serde(default)]
+    worst: bool,
     duration: f64,
     /// Digest of the body the rollouts ran in (`--body` or the built-in one); empty in
     /// checkpoints written before it was recorded, which resume in any body.
@@ -140,6 +148,8 @@ struct Problem<'a> {
     reference: Option<GaitReference>,
     /// Neurons that must alternate with the afferents silent (`--alternate`).
     alternate: Option<(NeuronId, NeuronId)>,
+    /// `--worst`: how the conditions' costs are combined.
+    worst: bool,
 }
 
 /// Seconds of the network alone in which `--alternate` looks for the rhythm.
@@ -188,7 +198,7 @@ impl Problem<'_> {
         Stages::of(&out, &gait, self.duration).cost()
     }
 
-    /// Mean cost over the terrains and launches. The candidate is compiled and wired, and its
+    /// Cost over the terrains and launches ([`combine`]). The candidate is compiled and wired, and its
     /// fictive rhythm checked, once: none of it depends on the condition.
     fn cost(&self, u: &[f64], assist: f64, bodies: &[BodyConfig]) -> f64 {
         let Ok(ck) = spinal_net::compile_with(self.checked, &self.si(u)) else {
@@ -203,13 +213,13 @@ impl Problem<'_> {
         let Ok(wiring) = crate::sim::Wiring::from_compiled(&ck) else {
             return WORST.cost();
         };
-        let n = self.terrains.len() * bodies.len();
-        self.terrains
+        let costs: Vec<f64> = self
+            .terrains
             .iter()
             .flat_map(|t| bodies.iter().map(move |b| (t, b)))
             .map(|(t, b)| self.rollout(&ck, &wiring, b, t, assist))
-            .sum::<f64>()
-            / n as f64
+            .collect();
+        combine(&costs, self.worst)
     }
 }
 
@@ -323,6 +333,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         bodies,
         duration: a.duration,
         reference,
+        worst: a.worst,
     };
     let paths: Vec<String> = tun.iter().map(|t| t.path.clone()).collect();
     let hash = p.canon.hash.clone();
@@ -357,6 +368,14 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 a.checkpoint.display(),
                 ck.assist,
                 ck.anneal
+            ));
+        }
+        if ck.worst != a.worst {
+            return Err(format!(
+                "{}: the checkpoint {} the worst condition; resume {} --worst",
+                a.checkpoint.display(),
+                if ck.worst { "scored" } else { "did not score" },
+                if ck.worst { "with" } else { "without" }
             ));
         }
         if ck.launch_speeds != a.launch_speeds || ck.perturb != a.perturb {
@@ -470,6 +489,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
             terrains: terrain_names.clone(),
             launch_speeds: a.launch_speeds.clone(),
             perturb: a.perturb,
+            worst: a.worst,
             duration: a.duration,
             body: body_id.clone(),
             assist: a.assist,
@@ -574,6 +594,9 @@ fn search_flags(file: &Path, a: &Args, seed: u64) -> String {
     }
     if a.perturb > 0 {
         f += &format!(" --perturb {}", a.perturb);
+    }
+    if a.worst {
+        f += " --worst";
     }
     if !a.alternate.is_empty() {
         f += &format!(" --alternate '{}'", a.alternate.join(","));

@@ -126,6 +126,24 @@ pub fn credited_walk(survived: f64, distance: f64) -> f64 {
     survived.min(distance.max(0.0) / MIN_WALKING_SPEED)
 }
 
+/// One candidate's cost from its costs in every condition: their mean, or with `worst` the
+/// mean of the worst one and that mean. The mean alone lets a search trade terrains (a gait
+/// that newly walks uphill and no longer over the obstacle scores the same); the worst term
+/// makes a loss on the weakest terrain cost more than the same gain elsewhere earns.
+#[must_use]
+pub fn combine(costs: &[f64], worst: bool) -> f64 {
+    if costs.is_empty() {
+        return f64::INFINITY;
+    }
+    let mean = costs.iter().sum::<f64>() / costs.len() as f64;
+    if worst {
+        let max = costs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        0.5 * (max + mean)
+    } else {
+        mean
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -168,6 +186,18 @@ mod tests {
             1.0
         );
         assert_eq!(pitch_error(&[]), 1.0);
+    }
+
+    #[test]
+    fn the_worst_condition_stops_trading_one_terrain_for_another() {
+        // Two terrains: the first candidate walks both halfway, the second one fully and
+        // not at all. Their means are equal; with `worst` the balanced one wins.
+        let (balanced, traded) = ([0.5, 0.5], [0.0, 1.0]);
+        assert_eq!(combine(&balanced, false), combine(&traded, false));
+        assert!(combine(&balanced, true) < combine(&traded, true));
+        // The same cost everywhere is that cost either way.
+        assert_eq!(combine(&[0.3; 4], true), 0.3);
+        assert_eq!(combine(&[], false), f64::INFINITY);
     }
 
     #[test]
