@@ -303,6 +303,44 @@ fn tune_args<'a>(ck: &'a str, out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
     v
 }
 
+/// The number after `tag` in `err` (`start: cost X`, `best cost X`).
+fn number_after(err: &str, tag: &str) -> f64 {
+    let rest = &err[err
+        .find(tag)
+        .unwrap_or_else(|| panic!("no `{tag}` in {err}"))
+        + tag.len()..];
+    rest.split_whitespace().next().unwrap().parse().unwrap()
+}
+
+/// The closed loop is chaotic: the tuned file must hold exactly the values the search
+/// scored, or it walks differently from what the search reported.
+#[test]
+fn a_tuned_file_scores_what_the_search_found() {
+    let dir = tmp();
+    let ck = dir.path().join("ck.json").display().to_string();
+    let tuned = dir.path().join("tuned.snn").display().to_string();
+    let search = ["--population", "6", "--sigma", "0.01", "--duration", "4"];
+    let mut first = search.to_vec();
+    first.extend_from_slice(&["--generations", "2", "--seed", "5"]);
+    let out = spinal(&tune_args(&ck, &tuned, &first));
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let (start, best) = (
+        number_after(&stderr(&out), "start: cost "),
+        number_after(&stderr(&out), "best cost "),
+    );
+    assert!(best < start, "the search kept its start: {}", stderr(&out));
+    // Score the written file as the start of the same search.
+    let ck2 = dir.path().join("ck2.json").display().to_string();
+    let again = dir.path().join("again.snn").display().to_string();
+    let mut args = vec!["tune", tuned.as_str()];
+    args.extend_from_slice(&search);
+    args.extend_from_slice(&["--generations", "1", "--threads", "1", "--quiet"]);
+    args.extend_from_slice(&["--checkpoint", &ck2, "-o", &again]);
+    let out = spinal(&args);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    assert_eq!(number_after(&stderr(&out), "start: cost "), best);
+}
+
 #[test]
 fn tune_output_is_never_worse_than_its_start() {
     let dir = tmp();
@@ -327,15 +365,8 @@ fn tune_output_is_never_worse_than_its_start() {
     ));
     assert_eq!(code(&out), 0, "{}", stderr(&out));
     let err = stderr(&out);
-    let number_after = |tag: &str| -> f64 {
-        let rest = &err[err
-            .find(tag)
-            .unwrap_or_else(|| panic!("no `{tag}` in {err}"))
-            + tag.len()..];
-        rest.split_whitespace().next().unwrap().parse().unwrap()
-    };
-    let start = number_after("start: cost ");
-    let best = number_after("best cost ");
+    let start = number_after(&err, "start: cost ");
+    let best = number_after(&err, "best cost ");
     assert!(
         best <= start,
         "best {best} is worse than the start {start}\n{err}"

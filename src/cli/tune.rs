@@ -141,6 +141,8 @@ struct Problem<'a> {
     checked: &'a spinal_net::CheckedNetwork,
     lo: Vec<f64>,
     hi: Vec<f64>,
+    /// The unit factor each value is written in ([`spinal_net::as_written`]).
+    factors: Vec<f64>,
     terrains: Vec<Terrain>,
     /// The body once per launch speed.
     bodies: Vec<BodyConfig>,
@@ -156,10 +158,22 @@ struct Problem<'a> {
 const FICTIVE_S: f64 = 4.0;
 
 impl Problem<'_> {
+    /// The SI values of a candidate, as the tuned file will hold them: every candidate is
+    /// scored at values the output can write exactly, so the file reproduces the search.
     fn si(&self, u: &[f64]) -> Vec<f64> {
         u.iter()
-            .zip(self.lo.iter().zip(&self.hi))
-            .map(|(x, (l, h))| (l + x.clamp(0.0, 1.0) * (h - l)).clamp(*l, *h))
+            .zip(self.lo.iter().zip(&self.hi).zip(&self.factors))
+            .map(|(x, ((&l, &h), &f))| {
+                let v = spinal_net::as_written(l + x.clamp(0.0, 1.0) * (h - l), f);
+                // A value rounded past a bound goes a hair inside it instead.
+                if v < l {
+                    spinal_net::as_written(l + 1e-9 * (h - l), f)
+                } else if v > h {
+                    spinal_net::as_written(h - 1e-9 * (h - l), f)
+                } else {
+                    v
+                }
+            })
             .collect()
     }
 
@@ -324,9 +338,11 @@ fn run_inner(a: &Args) -> Result<(), String> {
         }
         _ => return Err("--alternate: give two neurons, e.g. `rg[L],rg[R]`".into()),
     };
+    let factors = spinal_net::written_factors(&load_asts(&a.file)?, checked)?;
     let problem = Problem {
         alternate,
         checked,
+        factors,
         lo: tun.iter().map(|t| t.lo).collect(),
         hi: tun.iter().map(|t| t.hi).collect(),
         terrains,
@@ -604,6 +620,14 @@ fn search_flags(file: &Path, a: &Args, seed: u64) -> String {
     f
 }
 
+/// The syntax trees of `file` and its includes, for writing tuned values back.
+fn load_asts(file: &Path) -> Result<Vec<spinal_syntax::ast::Ast>, String> {
+    let mut sources = spinal_syntax::source::SourceMap::new();
+    let (program, _) = spinal_syntax::load(file, &mut sources);
+    let program = program.ok_or_else(|| format!("{}: cannot reload", file.display()))?;
+    Ok(program.files.iter().map(|f| f.ast.clone()).collect())
+}
+
 #[allow(clippy::too_many_arguments)]
 fn write_tuned(
     file: &Path,
@@ -616,10 +640,7 @@ fn write_tuned(
     anneal: u64,
     wall: f64,
 ) -> Result<(), String> {
-    let mut sources = spinal_syntax::source::SourceMap::new();
-    let (program, _) = spinal_syntax::load(file, &mut sources);
-    let program = program.ok_or_else(|| format!("{}: cannot reload", file.display()))?;
-    let asts: Vec<spinal_syntax::ast::Ast> = program.files.iter().map(|f| f.ast.clone()).collect();
+    let asts = load_asts(file)?;
     let texts = spinal_net::retune_source(&asts, checked, values)?;
     if texts.len() > 1 {
         let originals: Vec<String> = asts.iter().map(spinal_syntax::print).collect();

@@ -40,7 +40,7 @@ pub use check::{check, CheckedNetwork};
 pub use compile::{compile, compile_with, CompiledKernel, Tunable, TuneError};
 pub use dot::{dot_to_svg, to_dot};
 pub use graph::Network;
-pub use retune::{retune, retune_source};
+pub use retune::{as_written, retune, retune_source, written_factors};
 
 use spinal_syntax::ast::Ast;
 use spinal_syntax::diag::Diagnostics;

@@ -66,7 +66,9 @@ fn visit_items(items: &mut [Item], f: &mut dyn FnMut(&mut Value)) {
     }
 }
 
-/// A literal for `si` written like `old` (same unit, or a bare number).
+/// A literal for `si` written like `old` (same unit, or a bare number): 13 significant
+/// digits in that unit ([`QuantityLit::from_si`]), so it reads back as
+/// [`as_written`]`(si, factor)`.
 fn literal_like(old: &Value, si: f64) -> Option<ValueKind> {
     match &old.kind {
         ValueKind::Quantity(q) => {
@@ -74,12 +76,60 @@ fn literal_like(old: &Value, si: f64) -> Option<ValueKind> {
             lit.unit_span = q.unit_span;
             Some(ValueKind::Quantity(lit))
         }
-        ValueKind::Number(_) => {
-            let rounded: f64 = format!("{si:.12e}").parse().unwrap_or(si);
-            Some(ValueKind::Number(NumberLit::new(rounded)))
-        }
+        ValueKind::Number(_) => Some(ValueKind::Number(NumberLit::new(round13(si)))),
         _ => None,
     }
+}
+
+fn round13(x: f64) -> f64 {
+    format!("{x:.12e}").parse().unwrap_or(x)
+}
+
+/// The SI value a file holds after [`retune`] has written `si` into a literal whose unit has
+/// `factor` (1 for a bare number) and the file is read again. A search that scores
+/// candidates at these values writes a file that reproduces its result exactly: the closed
+/// loop is chaotic, and a last-digit difference in one conductance can turn a 30 s walk into
+/// a fall.
+#[must_use]
+pub fn as_written(si: f64, factor: f64) -> f64 {
+    // The lowering reads every literal as `canon(number * factor)`.
+    crate::lower::canon(round13(si / factor) * factor)
+}
+
+/// For each tunable of `checked` (in [`crate::CompiledKernel::tunables`] order), the factor
+/// of the unit its initial value is written in, 1 for a bare number: the `factor` of
+/// [`as_written`].
+///
+/// # Errors
+/// As [`retune`]: a tunable whose `tune(...)` is not in `asts`, or whose initial value is
+/// not a literal.
+pub fn written_factors(asts: &[Ast], checked: &CheckedNetwork) -> Result<Vec<f64>, String> {
+    let tun = checked.network().tunables();
+    let mut factors: Vec<Option<f64>> = vec![None; tun.len()];
+    let mut asts = asts.to_vec();
+    for ast in &mut asts {
+        visit_items(&mut ast.items, &mut |v: &mut Value| {
+            let Some(i) = tun.iter().position(|t| t.span == v.span) else {
+                return;
+            };
+            if let ValueKind::Tune(t) = &v.kind {
+                factors[i] = match &t.init.kind {
+                    ValueKind::Quantity(q) => spinal_syntax::units::parse_unit(&q.unit)
+                        .ok()
+                        .map(|u| u.factor),
+                    ValueKind::Number(_) => Some(1.0),
+                    _ => None,
+                };
+            }
+        });
+    }
+    factors
+        .iter()
+        .zip(tun)
+        .map(|(f, t)| {
+            f.ok_or_else(|| format!("the initial value of `{}` is not a literal here", t.path))
+        })
+        .collect()
 }
 
 /// Sets the initial value of every tunable of `checked` to `values` (SI, in

@@ -2,7 +2,9 @@
 
 mod common;
 
-use spinal_net::{compile, compile_with, retune_source, to_dot, TuneError};
+use spinal_net::{
+    as_written, compile, compile_with, retune_source, to_dot, written_factors, TuneError,
+};
 use std::path::PathBuf;
 
 fn ok(name: &str) -> PathBuf {
@@ -123,6 +125,43 @@ fn retune_writes_new_initial_values_in_the_authors_units() {
     let k = compile(again.checked.as_ref().expect("still checks"));
     assert_eq!(k.tunables[0].init, 13.5e-9);
     assert_eq!(k.tunables[1].init, 0.75e-6);
+}
+
+/// Values with more digits than a file keeps: what `as_written` promises is exactly what
+/// the rewritten file compiles to, bit for bit.
+#[test]
+fn as_written_is_what_a_retuned_file_reads_back() {
+    let path = ok("bindings.snn");
+    let text = std::fs::read_to_string(&path).expect("readable");
+    let out = common::run(&path);
+    let checked = out.checked.as_ref().expect("checks");
+    let ast = spinal_syntax::parse(spinal_syntax::source::FileId(0), &text).expect("parses");
+    let factors = written_factors(std::slice::from_ref(&ast), checked).expect("literals");
+    assert_eq!(factors, [1e-9, 1e-6]);
+    for values in [
+        [13.456_789_012_345_67e-9, 0.123_456_789_012_345_6e-6],
+        [8.000_000_000_000_1e-9, 1.999_999_999_999_99e-6],
+        [std::f64::consts::PI * 4e-9, std::f64::consts::E * 0.5e-6],
+    ] {
+        let written: Vec<f64> = values
+            .iter()
+            .zip(&factors)
+            .map(|(&v, &f)| as_written(v, f))
+            .collect();
+        let printed =
+            retune_source(std::slice::from_ref(&ast), checked, &written).expect("rewrites");
+        let again = common::run_text(&path, printed[0].clone());
+        let k = compile(again.checked.as_ref().expect("still checks"));
+        let read: Vec<f64> = k.tunables.iter().map(|t| t.init).collect();
+        assert_eq!(read, written, "{}", printed[0]);
+        // Writing the written values again changes nothing.
+        let twice: Vec<f64> = written
+            .iter()
+            .zip(&factors)
+            .map(|(&v, &f)| as_written(v, f))
+            .collect();
+        assert_eq!(twice, written);
+    }
 }
 
 #[test]
