@@ -399,3 +399,43 @@ fn run_rejects_bad_terrain_and_duration() {
         assert!(!dir.path().join("summary.json").exists());
     }
 }
+
+#[test]
+fn run_robustness_reports_seeded_jittered_copies() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "--duration",
+        "2",
+        "--robustness",
+        "4",
+        "--robustness-scale",
+        "0.01",
+    ];
+    let out = run_biped_cli(dir.path(), &args);
+    assert!(matches!(out.status.code(), Some(0 | 3)), "{out:?}");
+    let text = std::fs::read_to_string(dir.path().join("robustness.json")).unwrap();
+    let r: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(r["copies"], 4);
+    assert_eq!(r["scale"], 0.01);
+    let runs = r["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 4);
+    let walked = runs.iter().filter(|d| d["fell"] == false).count();
+    assert_eq!(r["walked"], walked);
+    assert!(runs
+        .iter()
+        .all(|d| d["walked_s"].as_f64().unwrap() <= 2.0 + 1e-9));
+    // The copies are drawn from the network's seed: the same command, the same numbers.
+    let again = tempfile::tempdir().unwrap();
+    run_biped_cli(again.path(), &args);
+    let text2 = std::fs::read_to_string(again.path().join("robustness.json")).unwrap();
+    assert_eq!(text, text2);
+    // A scale outside (0, 1] is refused before anything runs.
+    let bad = tempfile::tempdir().unwrap();
+    let out = run_biped_cli(
+        bad.path(),
+        &["--robustness", "2", "--robustness-scale", "0"],
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--robustness-scale"));
+    assert!(!bad.path().join("summary.json").exists());
+}

@@ -41,6 +41,15 @@ pub(crate) struct Args {
     /// (the network needs its rhythm generator named `rg[L]`, `rg[R]`).
     #[arg(long)]
     entrainment: bool,
+    /// Also run this many copies of the network with every `tune(...)` value moved by
+    /// Gaussian noise (`--robustness-scale` of its range, seeded by the network's seed), and
+    /// write `robustness.json`: how many walk the whole time, a measure of how stable the
+    /// gait is rather than of one trajectory.
+    #[arg(long, default_value_t = 0)]
+    robustness: usize,
+    /// The noise of `--robustness`, as a fraction of each tune(...) range.
+    #[arg(long, default_value_t = 0.001)]
+    robustness_scale: f64,
     /// Do not show a progress bar.
     #[arg(long)]
     quiet: bool,
@@ -187,6 +196,7 @@ fn run_inner(a: &Args) -> Result<u8, String> {
             "--duration {duration}: must be a positive number of seconds, at most 3600"
         ));
     }
+    super::robustness::check_args(a.robustness, a.robustness_scale)?;
     let cut = cut_sensors(&a.cut)?;
     let cut_note = (!cut.is_empty()).then(|| {
         let names: Vec<String> = cut.iter().map(|s| s.name()).collect();
@@ -250,6 +260,18 @@ fn run_inner(a: &Args) -> Result<u8, String> {
     write_report(a, &out, &summary, &terrain, report_ref.as_ref())?;
     if a.entrainment {
         entrainment(a, &p, &body, &terrain, duration)?;
+    }
+    if a.robustness > 0 {
+        super::robustness::robustness(
+            &a.file,
+            &a.out,
+            &p,
+            &body,
+            &terrain,
+            duration,
+            a.robustness,
+            a.robustness_scale,
+        )?;
     }
 
     eprintln!(

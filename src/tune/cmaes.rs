@@ -386,12 +386,12 @@ fn mirror(x: f64) -> f64 {
 /// xoshiro256** seeded through splitmix64; normals by Box–Muller (one per call, so the
 /// generator's whole state is its four words).
 #[derive(Clone, Debug)]
-struct Xoshiro {
+pub(crate) struct Xoshiro {
     s: [u64; 4],
 }
 
 impl Xoshiro {
-    fn seeded(seed: u64) -> Xoshiro {
+    pub(crate) fn seeded(seed: u64) -> Xoshiro {
         let mut z = seed;
         let mut next = || {
             z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -423,7 +423,7 @@ impl Xoshiro {
         ((self.next_u64() >> 11) as f64 + 1.0) * (1.0 / (1u64 << 53) as f64)
     }
 
-    fn normal(&mut self) -> f64 {
+    pub(crate) fn normal(&mut self) -> f64 {
         let u1 = self.uniform();
         let u2 = self.uniform();
         (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
