@@ -426,11 +426,15 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
         assert!(stderr(&out).contains(option), "{}", stderr(&out));
     };
     refused("1.1,1.3", "1.2", "--launch-speeds");
-    let mut worst: Vec<&str> = base.to_vec();
-    worst.extend_from_slice(&["--worst", "--generations", "4", "--resume"]);
-    let out = spinal(&worst);
-    assert_eq!(code(&out), 1);
-    assert!(stderr(&out).contains("--worst"), "{}", stderr(&out));
+    for (flag, value) in [("--worst", None), ("--jitter", Some("3"))] {
+        let mut other: Vec<&str> = base.to_vec();
+        other.push(flag);
+        other.extend(value);
+        other.extend_from_slice(&["--generations", "4", "--resume"]);
+        let out = spinal(&other);
+        assert_eq!(code(&out), 1);
+        assert!(stderr(&out).contains(flag), "{}", stderr(&out));
+    }
     // So is the same search in another body (here: one joint limit changed).
     let body = std::fs::read_to_string("networks/biped.body.toml").expect("body file");
     let other_body = dir.path().join("other.body.toml");

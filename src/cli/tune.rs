@@ -60,6 +60,15 @@ pub(crate) struct Args {
     /// of the mean alone, so that the search cannot buy one terrain with another.
     #[arg(long)]
     worst: bool,
+    /// Robust scoring: a candidate's cost is its mean over this many copies, the candidate
+    /// itself and copies moved by fixed Gaussian offsets (`--jitter-scale` of each range,
+    /// drawn once from the seed), so that the search selects values whose neighbours walk
+    /// too rather than one lucky trajectory (0 or 1: the candidate alone).
+    #[arg(long, default_value_t = 0)]
+    jitter: usize,
+    /// The offsets of `--jitter`, as a fraction of each range.
+    #[arg(long, default_value_t = 0.001)]
+    jitter_scale: f64,
     /// Population size (default 4 + 3 ln n).
     #[arg(long)]
     population: Option<usize>,
@@ -109,6 +118,11 @@ struct Checkpoint {
     /// `--worst`.
     #[serde(default)]
     worst: bool,
+    /// `--jitter` and `--jitter-scale` (0: none).
+    #[serde(default)]
+    jitter: usize,
+    #[serde(default)]
+    jitter_scale: f64,
     duration: f64,
     /// Digest of the body the rollouts ran in (`--body` or the built-in one); empty in
     /// checkpoints written before it was recorded, which resume in any body.
@@ -152,6 +166,9 @@ struct Problem<'a> {
     alternate: Option<(NeuronId, NeuronId)>,
     /// `--worst`: how the conditions' costs are combined.
     worst: bool,
+    /// `--jitter`: offsets (in the unit cube) of the copies a candidate is scored as; the
+    /// first is zero.
+    offsets: Vec<Vec<f64>>,
 }
 
 /// Seconds of the network alone in which `--alternate` looks for the rhythm.
@@ -212,9 +229,22 @@ impl Problem<'_> {
         Stages::of(&out, &gait, self.duration).cost()
     }
 
-    /// Cost over the terrains and launches ([`combine`]). The candidate is compiled and wired, and its
-    /// fictive rhythm checked, once: none of it depends on the condition.
+    /// Mean cost of the candidate's `--jitter` copies ([`Problem::copy_cost`]).
     fn cost(&self, u: &[f64], assist: f64, bodies: &[BodyConfig]) -> f64 {
+        let costs: Vec<f64> = self
+            .offsets
+            .iter()
+            .map(|d| {
+                let v: Vec<f64> = u.iter().zip(d).map(|(x, dx)| x + dx).collect();
+                self.copy_cost(&v, assist, bodies)
+            })
+            .collect();
+        costs.iter().sum::<f64>() / costs.len() as f64
+    }
+
+    /// Cost over the terrains and launches ([`combine`]). The candidate is compiled and
+    /// wired, and its fictive rhythm checked, once: none of it depends on the condition.
+    fn copy_cost(&self, u: &[f64], assist: f64, bodies: &[BodyConfig]) -> f64 {
         let Ok(ck) = spinal_net::compile_with(self.checked, &self.si(u)) else {
             return WORST.cost();
         };
@@ -237,6 +267,18 @@ impl Problem<'_> {
     }
 }
 
+/// The offsets of `--jitter` copies in the unit cube: zero first (the candidate itself),
+/// then `n - 1` Gaussian ones of standard deviation `scale`, drawn once from `seed` so that
+/// the robust cost is a fixed function of the candidate.
+fn jitter_offsets(n: usize, scale: f64, dim: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = crate::tune::cmaes::Xoshiro::seeded(seed ^ 0x6A09_E667_F3BC_C908);
+    let mut offsets = vec![vec![0.0; dim]];
+    for _ in 1..n {
+        offsets.push((0..dim).map(|_| scale * rng.normal()).collect());
+    }
+    offsets
+}
+
 /// The score of a candidate that cannot be built, breaks its rhythm or diverges.
 const WORST: Stages = Stages {
     survival: 1.0,
@@ -255,6 +297,15 @@ fn run_inner(a: &Args) -> Result<(), String> {
     }
     if !(a.sigma.is_finite() && a.sigma > 0.0 && a.sigma <= 1.0) {
         return Err(format!("--sigma {}: must be in (0, 1]", a.sigma));
+    }
+    if a.jitter > 64 {
+        return Err(format!("--jitter {}: at most 64 copies", a.jitter));
+    }
+    if !(a.jitter_scale.is_finite() && a.jitter_scale > 0.0 && a.jitter_scale <= 1.0) {
+        return Err(format!(
+            "--jitter-scale {}: must be a fraction of each range in (0, 1]",
+            a.jitter_scale
+        ));
     }
     if !(a.assist.is_finite() && a.assist >= 0.0) {
         return Err(format!(
@@ -338,6 +389,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         }
         _ => return Err("--alternate: give two neurons, e.g. `rg[L],rg[R]`".into()),
     };
+    let seed = a.seed.unwrap_or(p.compiled.spec.seed);
     let factors = spinal_net::written_factors(&load_asts(&a.file)?, checked)?;
     let problem = Problem {
         alternate,
@@ -350,10 +402,10 @@ fn run_inner(a: &Args) -> Result<(), String> {
         duration: a.duration,
         reference,
         worst: a.worst,
+        offsets: jitter_offsets(a.jitter, a.jitter_scale, tun.len(), seed),
     };
     let paths: Vec<String> = tun.iter().map(|t| t.path.clone()).collect();
     let hash = p.canon.hash.clone();
-    let seed = a.seed.unwrap_or(p.compiled.spec.seed);
 
     let (mut es, mut wall_before) = if a.resume {
         let text = std::fs::read_to_string(&a.checkpoint)
@@ -384,6 +436,14 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 a.checkpoint.display(),
                 ck.assist,
                 ck.anneal
+            ));
+        }
+        if (ck.jitter, ck.jitter_scale) != (a.jitter, a.jitter_scale) {
+            return Err(format!(
+                "{}: the checkpoint scored --jitter {} --jitter-scale {}; resume with the same",
+                a.checkpoint.display(),
+                ck.jitter,
+                ck.jitter_scale
             ));
         }
         if ck.worst != a.worst {
@@ -506,6 +566,8 @@ fn run_inner(a: &Args) -> Result<(), String> {
             launch_speeds: a.launch_speeds.clone(),
             perturb: a.perturb,
             worst: a.worst,
+            jitter: a.jitter,
+            jitter_scale: a.jitter_scale,
             duration: a.duration,
             body: body_id.clone(),
             assist: a.assist,
@@ -614,6 +676,9 @@ fn search_flags(file: &Path, a: &Args, seed: u64) -> String {
     if a.worst {
         f += " --worst";
     }
+    if a.jitter > 1 {
+        f += &format!(" --jitter {} --jitter-scale {}", a.jitter, a.jitter_scale);
+    }
     if !a.alternate.is_empty() {
         f += &format!(" --alternate '{}'", a.alternate.join(","));
     }
@@ -675,4 +740,22 @@ fn write_tuned(
     let mut text = header;
     text.push_str(&texts[0]);
     crate::cli::write_atomic(out, text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jitter_offsets_start_at_the_candidate_and_are_fixed_by_the_seed() {
+        let o = jitter_offsets(5, 0.01, 200, 3);
+        assert_eq!(o.len(), 5);
+        assert!(o[0].iter().all(|&d| d == 0.0));
+        assert_eq!(o, jitter_offsets(5, 0.01, 200, 3));
+        assert_ne!(o, jitter_offsets(5, 0.01, 200, 4));
+        let rest: Vec<f64> = o[1..].iter().flatten().copied().collect();
+        let sd = (rest.iter().map(|d| d * d).sum::<f64>() / rest.len() as f64).sqrt();
+        assert!((0.008..0.012).contains(&sd), "{sd}");
+        assert_eq!(jitter_offsets(0, 0.01, 3, 1), vec![vec![0.0; 3]]);
+    }
 }
