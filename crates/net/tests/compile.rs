@@ -103,13 +103,19 @@ fn tuned_values_reach_every_use() {
     ));
 }
 
-#[test]
-fn retune_writes_new_initial_values_in_the_authors_units() {
+/// The `bindings.snn` fixture (two tunables): its path, its checked outcome and its tree.
+fn bindings() -> (PathBuf, common::Outcome, spinal_syntax::ast::Ast) {
     let path = ok("bindings.snn");
     let text = std::fs::read_to_string(&path).expect("readable");
     let out = common::run(&path);
-    let checked = out.checked.as_ref().expect("checks");
     let ast = spinal_syntax::parse(spinal_syntax::source::FileId(0), &text).expect("parses");
+    (path, out, ast)
+}
+
+#[test]
+fn retune_writes_new_initial_values_in_the_authors_units() {
+    let (path, out, ast) = bindings();
+    let checked = out.checked.as_ref().expect("checks");
     let printed = retune_source(&[ast], checked, &[13.5e-9, 0.75e-6]).expect("rewrites");
     assert!(
         printed[0].contains("tune(13.5 nA, 8 nA .. 16 nA)"),
@@ -131,11 +137,8 @@ fn retune_writes_new_initial_values_in_the_authors_units() {
 /// the rewritten file compiles to, bit for bit.
 #[test]
 fn as_written_is_what_a_retuned_file_reads_back() {
-    let path = ok("bindings.snn");
-    let text = std::fs::read_to_string(&path).expect("readable");
-    let out = common::run(&path);
+    let (path, out, ast) = bindings();
     let checked = out.checked.as_ref().expect("checks");
-    let ast = spinal_syntax::parse(spinal_syntax::source::FileId(0), &text).expect("parses");
     let factors = written_factors(std::slice::from_ref(&ast), checked).expect("literals");
     assert_eq!(factors, [1e-9, 1e-6]);
     for values in [
