@@ -89,6 +89,7 @@ pub(crate) fn robustness(
     duration: f64,
     n: usize,
     scale: f64,
+    quiet: bool,
 ) -> Result<(), String> {
     check_args(n, scale)?;
     let tunables = &p.compiled.tunables;
@@ -100,11 +101,28 @@ pub(crate) fn robustness(
     }
     let seed = p.compiled.spec.seed;
     let values = draws(tunables, n, scale, seed);
+    let bar = if quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::new(n as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "robustness [{bar:30}] {pos}/{len} copies ({elapsed}, eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    };
     let outs: Vec<Draw> = values
         .par_iter()
-        .map(|v| run_one(p, v, body, terrain, duration))
+        .map(|v| {
+            let d = run_one(p, v, body, terrain, duration);
+            bar.inc(1);
+            d
+        })
         .collect::<Result<_, _>>()
         .map_err(|e| format!("{}: --robustness: {e}", file.display()))?;
+    bar.finish_and_clear();
     let walked = outs.iter().filter(|d| !d.fell).count();
     let mut times: Vec<f64> = outs.iter().map(|d| d.walked_s).collect();
     times.sort_by(f64::total_cmp);

@@ -271,6 +271,7 @@ fn run_inner(a: &Args) -> Result<u8, String> {
             duration,
             a.robustness,
             a.robustness_scale,
+            a.quiet,
         )?;
     }
 

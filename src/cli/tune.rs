@@ -279,6 +279,16 @@ fn jitter_offsets(n: usize, scale: f64, dim: usize, seed: u64) -> Vec<Vec<f64>> 
     offsets
 }
 
+/// What `--jitter` and `--jitter-scale` mean for the cost: one copy or none is the
+/// candidate alone, at any scale (checkpoints from before `--jitter` hold 0 and 0).
+fn jitter_key(n: usize, scale: f64) -> (usize, f64) {
+    if n <= 1 {
+        (0, 0.0)
+    } else {
+        (n, scale)
+    }
+}
+
 /// The score of a candidate that cannot be built, breaks its rhythm or diverges.
 const WORST: Stages = Stages {
     survival: 1.0,
@@ -391,7 +401,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
     };
     let seed = a.seed.unwrap_or(p.compiled.spec.seed);
     let factors = spinal_net::written_factors(&load_asts(&a.file)?, checked)?;
-    let problem = Problem {
+    let mut problem = Problem {
         alternate,
         checked,
         factors,
@@ -438,7 +448,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 ck.anneal
             ));
         }
-        if (ck.jitter, ck.jitter_scale) != (a.jitter, a.jitter_scale) {
+        if jitter_key(ck.jitter, ck.jitter_scale) != jitter_key(a.jitter, a.jitter_scale) {
             return Err(format!(
                 "{}: the checkpoint scored --jitter {} --jitter-scale {}; resume with the same",
                 a.checkpoint.display(),
@@ -476,6 +486,8 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 a.checkpoint.display()
             ));
         }
+        // The copies' offsets come from the search's own seed, whatever --seed says now.
+        problem.offsets = jitter_offsets(a.jitter, a.jitter_scale, tun.len(), ck.cmaes.seed);
         (
             Cmaes::from_state(ck.cmaes).map_err(|e| format!("{}: {e}", a.checkpoint.display()))?,
             ck.wall_s,
@@ -757,5 +769,12 @@ mod tests {
         let sd = (rest.iter().map(|d| d * d).sum::<f64>() / rest.len() as f64).sqrt();
         assert!((0.008..0.012).contains(&sd), "{sd}");
         assert_eq!(jitter_offsets(0, 0.01, 3, 1), vec![vec![0.0; 3]]);
+    }
+
+    #[test]
+    fn no_jitter_is_the_same_search_at_any_scale() {
+        assert_eq!(jitter_key(0, 0.0), jitter_key(1, 0.001));
+        assert_ne!(jitter_key(4, 0.001), jitter_key(4, 0.002));
+        assert_ne!(jitter_key(4, 0.001), jitter_key(3, 0.001));
     }
 }
