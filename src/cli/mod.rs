@@ -82,3 +82,14 @@ pub(crate) fn report_diagnostics(
         eprint!("{}", spinal_syntax::diag::render_all(ds, sources));
     }
 }
+
+/// Checks that `value` of option `flag` is a fraction of a parameter range in (0, 1].
+pub(crate) fn check_fraction(flag: &str, value: f64) -> Result<(), String> {
+    if value.is_finite() && value > 0.0 && value <= 1.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "{flag} {value}: must be a fraction of each range in (0, 1]"
+        ))
+    }
+}

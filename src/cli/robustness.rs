@@ -47,13 +47,7 @@ fn run_one(
     let ck = spinal_net::compile_with(checked, values).map_err(|e| e.to_string())?;
     let wiring = Wiring::from_compiled(&ck).map_err(|e| e.to_string())?;
     let mut lp = ClosedLoop::new(&ck.spec, wiring, body, terrain).map_err(|e| e.to_string())?;
-    let opts = RunOptions {
-        duration,
-        record_every: 10,
-        pose_every: 0,
-        probes: Vec::new(),
-        after_fall: false,
-    };
+    let opts = RunOptions::scoring(duration);
     let out = lp.run(&opts, &mut |_| {}).map_err(|e| e.to_string())?;
     Ok(Draw {
         walked_s: out.walked_s,
@@ -70,12 +64,7 @@ pub(crate) fn check_args(n: usize, scale: f64) -> Result<(), String> {
     if n > MAX_COPIES {
         return Err(format!("--robustness {n}: at most {MAX_COPIES} copies"));
     }
-    if !(scale.is_finite() && scale > 0.0 && scale <= 1.0) {
-        return Err(format!(
-            "--robustness-scale {scale}: must be a fraction of each range in (0, 1]"
-        ));
-    }
-    Ok(())
+    super::check_fraction("--robustness-scale", scale)
 }
 
 /// Runs the `n` copies and writes `robustness.json` into `dir`.

@@ -208,13 +208,7 @@ impl Problem<'_> {
             return WORST.cost();
         };
         lp.set_pitch_assist(assist);
-        let opts = RunOptions {
-            duration: self.duration,
-            record_every: 10,
-            pose_every: 0,
-            probes: Vec::new(),
-            after_fall: false,
-        };
+        let opts = RunOptions::scoring(self.duration);
         let Ok(out) = lp.run(&opts, &mut |_| {}) else {
             return WORST.cost();
         };
@@ -311,12 +305,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
     if a.jitter > 64 {
         return Err(format!("--jitter {}: at most 64 copies", a.jitter));
     }
-    if !(a.jitter_scale.is_finite() && a.jitter_scale > 0.0 && a.jitter_scale <= 1.0) {
-        return Err(format!(
-            "--jitter-scale {}: must be a fraction of each range in (0, 1]",
-            a.jitter_scale
-        ));
-    }
+    super::check_fraction("--jitter-scale", a.jitter_scale)?;
     if !(a.assist.is_finite() && a.assist >= 0.0) {
         return Err(format!(
             "--assist {}: must be a stiffness >= 0 N m/rad",

@@ -97,6 +97,19 @@ pub struct RunOptions {
     pub after_fall: bool,
 }
 
+impl RunOptions {
+    /// A run that is only scored (a search's rollout, a robustness copy): the trace at the
+    /// default rate for the gait metrics, no poses, no probes, stop at a fall.
+    #[must_use]
+    pub fn scoring(duration: f64) -> RunOptions {
+        RunOptions {
+            duration,
+            pose_every: 0,
+            ..RunOptions::default()
+        }
+    }
+}
+
 impl Default for RunOptions {
     fn default() -> RunOptions {
         RunOptions {
