@@ -13,6 +13,7 @@
 
 use crate::config::{BodyConfig, BodyError, LegAngles, StimulusConfig};
 use crate::draw::{LegPose, Pose};
+use crate::ground::{ground_colliders, solved_normal_impulse, GroundHooks};
 use crate::muscle::{LinearHill, MuscleModel};
 use crate::names::{MuscleId, Quantity, SensorId, Side, NUM_MUSCLES, NUM_SENSORS};
 use crate::terrain::{Terrain, OBSTACLE_LENGTH};
@@ -86,6 +87,8 @@ pub struct Biped {
     /// Pitch stiffness of the tuning aid (`set_pitch_assist`), N·m/rad; 0 unless a search
     /// sets it.
     assist_kp: f64,
+    /// The ground's contact hook (a downhill slope's edge).
+    hooks: GroundHooks,
 }
 
 /// Foot geometry kept for drawing: heel back-bottom and hinge in the heel frame, toe tip in the
@@ -133,34 +136,30 @@ impl Biped {
         let mut colliders = ColliderSet::new();
         let mut multibody_joints = MultibodyJointSet::new();
 
-        // Terrain first: it is collider1 of every contact pair with the robot.
+        // The ground's first collider (the flat ground under the launch) goes in before the
+        // robot, every other terrain collider after it: the solver orders its constraints by
+        // collider handle, so a slope or obstacle inserted before the robot would renumber the
+        // robot's colliders and change the contacts on the flat ground before it (with one
+        // solver iteration the order matters). This way a terrain's flat start is the very
+        // same world as flat ground until the robot meets the feature.
         let ground_groups =
             InteractionGroups::new(Group::GROUP_1, Group::ALL, InteractionTestMode::And);
         let robot_groups =
             InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
         let friction = cfg.ground.friction as Real;
         let ground = bodies.insert(RigidBodyBuilder::fixed());
-        for ground_collider in ground_colliders(terrain) {
-            colliders.insert_with_parent(
-                ground_collider
-                    .friction(friction)
-                    .collision_groups(ground_groups),
-                ground,
-                &mut bodies,
-            );
-        }
-        for o in &terrain.obstacles {
-            let a = terrain.angle_at(o.distance + 1e-9);
-            let c = terrain.obstacle_corners(o);
-            let centre = [(c[0][0] + c[2][0]) / 2.0, (c[0][1] + c[2][1]) / 2.0];
-            colliders.insert_with_parent(
-                ColliderBuilder::cuboid((OBSTACLE_LENGTH / 2.0) as Real, (o.height / 2.0) as Real)
-                    .position(Iso::new(v2(centre), a as Real))
-                    .friction(friction)
-                    .collision_groups(ground_groups),
-                ground,
-                &mut bodies,
-            );
+        let mut ground_parts = ground_colliders(terrain).into_iter();
+        let mut hooks = GroundHooks::default();
+        let insert_ground =
+            |c: ColliderBuilder, colliders: &mut ColliderSet, bodies: &mut RigidBodySet| {
+                colliders.insert_with_parent(
+                    c.friction(friction).collision_groups(ground_groups),
+                    ground,
+                    bodies,
+                )
+            };
+        if let Some((first, span)) = ground_parts.next() {
+            hooks.add(insert_ground(first, &mut colliders, &mut bodies), span);
         }
 
         // The robot at zero joint angles with the hip axis at the origin; the launch pose is
@@ -323,6 +322,20 @@ impl Biped {
             });
         }
         let legs = [legs[0], legs[1]];
+        for (part, span) in ground_parts {
+            hooks.add(insert_ground(part, &mut colliders, &mut bodies), span);
+        }
+        for o in &terrain.obstacles {
+            let a = terrain.angle_at(o.distance + 1e-9);
+            let c = terrain.obstacle_corners(o);
+            let centre = [(c[0][0] + c[2][0]) / 2.0, (c[0][1] + c[2][1]) / 2.0];
+            insert_ground(
+                ColliderBuilder::cuboid((OBSTACLE_LENGTH / 2.0) as Real, (o.height / 2.0) as Real)
+                    .position(Iso::new(v2(centre), a as Real)),
+                &mut colliders,
+                &mut bodies,
+            );
+        }
 
         // Multibody extras: no default damping anywhere (the root's pitch included: there is no
         // pitch support of any kind); the heel–toe spring and damper are implicit per-DoF terms.
@@ -502,6 +515,7 @@ impl Biped {
             pelvis_geom: [p.width, p.height, p.hip_above_bottom],
             terrain: terrain.clone(),
             assist_kp: 0.0,
+            hooks,
         };
         biped.measure_muscles();
         biped.read_sensors();
@@ -600,7 +614,7 @@ impl Biped {
             &mut self.multibody_joints,
             &mut self.soft_bodies,
             &mut self.ccd,
-            &(),
+            &self.hooks,
             &(),
         );
         self.time += self.dt;
@@ -637,9 +651,7 @@ impl Biped {
     fn contact_force(&self, collider: ColliderHandle) -> f64 {
         let mut impulse = 0.0f64;
         for pair in self.narrow_phase.contact_pairs_with(collider) {
-            if pair.has_any_active_contact() {
-                impulse += pair.total_impulse_magnitude() as f64;
-            }
+            impulse += solved_normal_impulse(pair).0;
         }
         impulse / self.dt
     }
@@ -648,14 +660,11 @@ impl Biped {
         let mut gf = [0.0f64; 2];
         for &c in &self.robot_colliders {
             for pair in self.narrow_phase.contact_pairs_with(c) {
-                if !pair.has_any_active_contact() {
-                    continue;
-                }
-                let j = pair.total_impulse();
+                let j = solved_normal_impulse(pair).1;
                 // The impulse pushes collider2 along the normal, collider1 against it.
                 let s = if pair.collider2 == c { 1.0 } else { -1.0 };
-                gf[0] += s * j.x as f64 / self.dt;
-                gf[1] += s * j.y as f64 / self.dt;
+                gf[0] += s * j[0] / self.dt;
+                gf[1] += s * j[1] / self.dt;
             }
         }
         self.ground_force = gf;
@@ -825,34 +834,6 @@ impl Biped {
 }
 
 /// Rapier relative angle of a joint (0 hip, 1 knee, 2 ankle, 3 toe) from a launch posture.
-/// The ground's colliders, all solid. Flat ground is a half-space. Uphill, the ground is the
-/// union of the flat half-space and the slope's half-space (the slope's lies below the flat
-/// one before the slope starts), so its flat part is the very same contact as flat ground.
-/// Downhill, the union would be wrong, so the flat part and the slope are two long boxes
-/// (100 m each: short enough that f32 keeps 10 µm in their local frames). A zero-thickness
-/// polyline is avoided: a foot that sinks through it meets its far side.
-fn ground_colliders(terrain: &Terrain) -> Vec<ColliderBuilder> {
-    let flat = || ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y));
-    let start = terrain.slope_start;
-    let a = terrain.slope_deg.to_radians();
-    if terrain.slope_deg == 0.0 {
-        vec![flat()]
-    } else if a > 0.0 {
-        vec![
-            flat(),
-            flat().position(Iso::new(v2([start, 0.0]), a as Real)),
-        ]
-    } else {
-        let (h, t) = (50.0, 0.5);
-        let (sa, ca) = (libm::sin(a), libm::cos(a));
-        let centre = [start + h * ca + t * sa, h * sa - t * ca];
-        vec![
-            ColliderBuilder::cuboid(h as Real, t as Real).translation(v2([start - h, -t])),
-            ColliderBuilder::cuboid(h as Real, t as Real).position(Iso::new(v2(centre), a as Real)),
-        ]
-    }
-}
-
 /// Velocities at launch.
 struct LaunchMotion {
     /// Pelvis (hip axis) velocity, m/s.
@@ -948,32 +929,6 @@ fn collider_aabb(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Whether `p` is inside the ground that `ground_colliders` builds for `terrain`.
-    fn in_ground(terrain: &Terrain, p: [f64; 2]) -> bool {
-        ground_colliders(terrain).into_iter().any(|b| {
-            let c = b.build();
-            c.shape().contains_point(c.position(), v2(p))
-        })
-    }
-
-    #[test]
-    fn ground_surface_is_the_terrain_height_on_every_slope() {
-        for deg in [-10.0, -5.0, -1.0, 0.0, 1.0, 5.0, 10.0] {
-            let t: Terrain = format!("slope:{deg}:1").parse().unwrap();
-            for x in [-3.0, 0.0, 0.9, 1.1, 2.0, 10.0, 40.0] {
-                let h = t.height_at(x);
-                assert!(
-                    in_ground(&t, [x, h - 0.001]),
-                    "{deg} deg: x {x} below surface"
-                );
-                assert!(
-                    !in_ground(&t, [x, h + 0.001]),
-                    "{deg} deg: x {x} above surface"
-                );
-            }
-        }
-    }
 
     #[test]
     fn launch_is_mid_stride_with_the_rear_toe_at_rest_and_the_front_foot_retracting() {

@@ -46,6 +46,7 @@
 mod biped;
 mod config;
 mod draw;
+mod ground;
 mod muscle;
 mod names;
 mod terrain;

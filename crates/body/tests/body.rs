@@ -291,3 +291,43 @@ fn builds_on_every_terrain() {
         assert!(b.pelvis().1.is_finite(), "{t}");
     }
 }
+
+/// The launch under a fixed activation pattern: every sensor and the pelvis state, as bits,
+/// for `steps` steps of 1 ms.
+fn driven_trace(terrain: &str, steps: usize) -> Vec<u64> {
+    let cfg = BodyConfig::default();
+    let mut b = Biped::new(&cfg, &terrain.parse().unwrap()).unwrap();
+    let ids: Vec<MuscleId> = MuscleId::all().collect();
+    let mut trace = Vec::new();
+    for i in 0..steps {
+        for (k, &m) in ids.iter().enumerate() {
+            b.set_activation(m, 0.3 + 0.3 * ((i as f64) * 0.004 + k as f64).sin());
+        }
+        b.step();
+        trace.extend(SensorId::all().map(|s| b.sensor(s).to_bits()));
+        let (x, y, p, v) = b.pelvis();
+        trace.extend([x, y, p, v].map(f64::to_bits));
+    }
+    trace
+}
+
+#[test]
+fn a_terrain_is_flat_ground_bit_for_bit_until_its_feature() {
+    // With one solver iteration the contact solution depends on the order of the constraints;
+    // a slope or obstacle collider inserted before the robot renumbered the robot's colliders
+    // and changed the contacts on the flat ground before it (a tuned gait fell within 1.3 s
+    // when an obstacle 100 m away was added).
+    let flat = driven_trace("flat", 1500);
+    assert!(flat.len() > 1000);
+    for t in [
+        "obstacle:100",
+        "slope:5:100",
+        "slope:-5:100",
+        "slope:-5:100+obstacle:150",
+    ] {
+        assert!(
+            driven_trace(t, 1500) == flat,
+            "{t} differs from flat ground"
+        );
+    }
+}
