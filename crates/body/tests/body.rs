@@ -213,23 +213,7 @@ fn motor_voltage_goes_through_the_stimulus_sigmoid() {
 
 #[test]
 fn two_runs_are_bit_identical() {
-    let run = || {
-        let cfg = BodyConfig::default();
-        let mut b = Biped::new(&cfg, &"obstacle:0.5".parse().unwrap()).unwrap();
-        let ids: Vec<MuscleId> = MuscleId::all().collect();
-        let mut trace = Vec::new();
-        for i in 0..800 {
-            for (k, &m) in ids.iter().enumerate() {
-                b.set_activation(m, 0.5 + 0.5 * ((i as f64) * 0.01 + k as f64).sin());
-            }
-            b.step();
-            trace.extend(SensorId::all().map(|s| b.sensor(s).to_bits()));
-            let (x, y, p, v) = b.pelvis();
-            trace.extend([x, y, p, v].map(f64::to_bits));
-        }
-        trace
-    };
-    assert!(run() == run());
+    assert!(driven_trace("obstacle:0.5", 800) == driven_trace("obstacle:0.5", 800));
 }
 
 #[test]
