@@ -191,6 +191,17 @@ fn biped_walks_30_s_on_flat_ground() {
     let speed = (out.x_end - out.x_start) / out.walked_s;
     assert!(speed >= MIN_WALKING_SPEED, "mean speed {speed} m/s");
     assert_steps_alternate(&out);
+    assert_swing_clears_the_ground(&out);
+}
+
+/// In the middle of every counted swing the foot is off the ground (a foot that drags
+/// through its swing would show a clearance at or below zero, the soft contact's sinking).
+fn assert_swing_clears_the_ground(out: &Outcome) {
+    let m = out.gait(None);
+    let low = m.min_swing_clearance_m.expect("strides with a swing");
+    assert!(low > 0.0, "a mid-swing sole {low} m above the ground");
+    let mean = m.swing_clearance_m.expect("strides with a swing");
+    assert!(mean < 0.2, "mean mid-swing clearance {mean} m");
 }
 
 /// Walking, the legs take turns: after the launch, every stride of one leg (heel strike to
@@ -293,6 +304,8 @@ fn run_writes_summary_and_trace_with_the_contract_fields() {
         "cadence_steps_per_min",
         "stance_fraction",
         "knee_peak_flexion_phase",
+        "swing_clearance_m",
+        "min_swing_clearance_m",
         "joint_angle_correlation",
         "joint_angle_rms_deg",
         "realtime_factor",
@@ -312,6 +325,7 @@ fn run_writes_summary_and_trace_with_the_contract_fields() {
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
     assert!(header.starts_with("time_s,pelvis_x_m"));
+    assert!(header.contains("sole_clearance[L]_m,sole_clearance[R]_m"));
     let n = header.split(',').count();
     assert!(lines.clone().count() >= 10);
     assert!(lines.all(|l| l.split(',').count() == n));

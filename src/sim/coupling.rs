@@ -258,6 +258,12 @@ impl Outcome {
     pub fn heel_strikes(&self) -> [&[f64]; 2] {
         [&self.contacts.strikes[0], &self.contacts.strikes[1]]
     }
+
+    /// The gait metrics of this run, against `reference` where given.
+    #[must_use]
+    pub fn gait(&self, reference: Option<&super::GaitReference>) -> super::GaitMetrics {
+        super::gait::metrics(&self.contacts, &self.trace, reference)
+    }
 }
 
 /// A compiled network coupled to the biped.
@@ -436,6 +442,9 @@ impl ClosedLoop {
         trace.pelvis.push([x, y, pitch, vx]);
         trace.joint_angles.push(b.joint_angles());
         trace.contacts.push([[heel(L), toe(L)], [heel(R), toe(R)]]);
+        trace
+            .sole_clearance
+            .push([b.sole_clearance(L), b.sole_clearance(R)]);
         trace.tensions.push(b.muscle_tensions().to_vec());
         trace
             .activations

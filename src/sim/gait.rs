@@ -14,6 +14,10 @@
 //!   stride over its duration.
 //! * The **knee peak flexion phase** is the time of the largest knee flexion within a
 //!   stride, as a fraction of the stride.
+//! * The **swing clearance** of a stride is the lowest height of the swing foot's sole above
+//!   the ground (obstacles included) over the middle half of its swing, from the leg's last
+//!   toe-off in the stride to its next heel strike: the minimum toe clearance of gait
+//!   analysis, whose lower tail is where a swing foot stubs and trips.
 //! * **Joint-angle shape**: each stride's hip, knee and ankle angles are resampled to 101
 //!   points (0–100 % of the cycle), averaged over all strides of both legs, and compared
 //!   with the reference mean curve: Pearson correlation and RMS difference (degrees).
@@ -259,6 +263,10 @@ pub struct GaitMetrics {
     pub correlation: Option<[f64; 3]>,
     /// RMS difference from the reference, hip, knee, ankle, degrees.
     pub rms_deg: Option<[f64; 3]>,
+    /// Mean over strides of the swing clearance, m.
+    pub swing_clearance_m: Option<f64>,
+    /// The lowest swing clearance of any stride, m.
+    pub min_swing_clearance_m: Option<f64>,
 }
 
 /// Linear interpolation of `ys(ts)` at `t` (`ts` increasing).
@@ -296,6 +304,29 @@ fn rms(a: &[f64], b: &[f64]) -> f64 {
     (a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / a.len() as f64).sqrt()
 }
 
+/// The swing clearance of `leg`'s stride `[a, b)`: the lowest sole height over the middle
+/// half of the swing (from the last toe-off inside the stride to `b`); `None` without a
+/// toe-off or without recorded clearance samples there.
+fn swing_clearance(
+    contacts: &ContactLog,
+    trace: &Trace,
+    leg: usize,
+    a: f64,
+    b: f64,
+) -> Option<f64> {
+    let off = contacts.stance[leg]
+        .iter()
+        .map(|&(_, off)| off)
+        .filter(|&off| off > a && off < b)
+        .reduce(f64::max)?;
+    let (lo, hi) = (off + 0.25 * (b - off), off + 0.75 * (b - off));
+    let i0 = trace.time.partition_point(|&t| t < lo);
+    let i1 = trace.time.partition_point(|&t| t <= hi);
+    (i0..i1)
+        .filter_map(|i| trace.sole_clearance.get(i).map(|c| c[leg]))
+        .reduce(f64::min)
+}
+
 /// Computes the metrics of a run from its contact log and trace.
 pub(crate) fn metrics(
     contacts: &ContactLog,
@@ -309,6 +340,7 @@ pub(crate) fn metrics(
     let mut periods = Vec::new();
     let mut stances = Vec::new();
     let mut knee_phases = Vec::new();
+    let mut clearances = Vec::new();
     let mut sums = [vec![0.0; 101], vec![0.0; 101], vec![0.0; 101]];
     let end = trace.time.last().copied().unwrap_or(0.0);
     for leg in 0..2 {
@@ -333,6 +365,9 @@ pub(crate) fn metrics(
             }) {
                 knee_phases.push((trace.time[k] - a) / p);
             }
+            if let Some(c) = swing_clearance(contacts, trace, leg, a, b) {
+                clearances.push(c);
+            }
             for (j, sum) in sums.iter_mut().enumerate() {
                 for (q, slot) in sum.iter_mut().enumerate() {
                     let t = a + p * q as f64 / 100.0;
@@ -353,6 +388,8 @@ pub(crate) fn metrics(
     m.cadence_steps_per_min = m.stride_period_s.map(|p| 120.0 / p);
     m.stance_fraction = mean(&stances);
     m.knee_peak_flexion_phase = mean(&knee_phases);
+    m.swing_clearance_m = mean(&clearances);
+    m.min_swing_clearance_m = clearances.iter().copied().reduce(f64::min);
     if m.strides > 0 {
         let n = m.strides as f64;
         let cyc = sums.map(|s| s.iter().map(|v| v / n).collect::<Vec<f64>>());
@@ -397,6 +434,7 @@ mod tests {
             let t = k as f64 * dt;
             let mut angles = [[0.0; 4]; 2];
             let mut contacts = [[0.0; 2]; 2];
+            let mut clearance = [0.0; 2];
             for leg in 0..2 {
                 let ph = (t - 0.5 * leg as f64).rem_euclid(1.0);
                 let heel = if ph < 0.4 { 300.0 } else { 0.0 };
@@ -405,11 +443,20 @@ mod tests {
                 contacts[leg] = [heel, toe];
                 let d = (ph - 0.72).abs().min(1.0 - (ph - 0.72).abs());
                 angles[leg] = [0.3 * (std::f64::consts::TAU * ph).cos(), 1.0 - d, 0.1, 0.0];
+                // Swing (0.6-1.0): scuffs of 2 and 1 mm at lift-off and landing, outside
+                // the middle half; in it, lowest at 0.8: 20 mm (left), 15 mm (right).
+                clearance[leg] = match ph {
+                    p if p < 0.6 => -0.002,
+                    p if p < 0.65 => 0.002,
+                    p if p > 0.95 => 0.001,
+                    p => 0.02 - 0.005 * leg as f64 + 0.1 * (p - 0.8) * (p - 0.8),
+                };
             }
             if k % 10 == 0 {
                 tr.time.push(t);
                 tr.joint_angles.push(angles);
                 tr.contacts.push(contacts);
+                tr.sole_clearance.push(clearance);
             }
         }
         (c, tr)
@@ -433,6 +480,13 @@ mod tests {
         );
         assert!((m.knee_peak_flexion_phase.unwrap() - 0.72).abs() < 0.015);
         assert!(m.correlation.is_none());
+        // Mid-swing minima only: the scuffs at lift-off and landing do not count.
+        let (mean, min) = (
+            m.swing_clearance_m.unwrap(),
+            m.min_swing_clearance_m.unwrap(),
+        );
+        assert!((min - 0.015).abs() < 1e-6, "{min}");
+        assert!((0.015..0.02).contains(&mean), "{mean}");
     }
 
     #[test]

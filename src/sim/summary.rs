@@ -51,6 +51,11 @@ pub struct Summary {
     pub stance_fraction: Option<f64>,
     /// Phase of the knee's peak flexion, fraction of the cycle.
     pub knee_peak_flexion_phase: Option<f64>,
+    /// Mean over strides of the lowest sole height in mid-swing (the minimum toe
+    /// clearance), m.
+    pub swing_clearance_m: Option<f64>,
+    /// The lowest of those, m: how near the worst swing came to stubbing the ground.
+    pub min_swing_clearance_m: Option<f64>,
     /// Correlation of the mean cycle with the human reference.
     pub joint_angle_correlation: Option<Joints>,
     /// RMS difference from the human reference, degrees.
@@ -117,6 +122,8 @@ impl Summary {
             cadence_steps_per_min: m.cadence_steps_per_min,
             stance_fraction: m.stance_fraction,
             knee_peak_flexion_phase: m.knee_peak_flexion_phase,
+            swing_clearance_m: m.swing_clearance_m,
+            min_swing_clearance_m: m.min_swing_clearance_m,
             joint_angle_correlation: m.correlation.map(Joints::from),
             joint_angle_rms_deg: m.rms_deg.map(Joints::from),
             realtime_factor: if out.wall_s > 0.0 {

@@ -15,6 +15,8 @@ pub struct Trace {
     pub joint_angles: Vec<[[f64; 4]; 2]>,
     /// Contact forces `[side][heel, toe]`, N.
     pub contacts: Vec<[[f64; 2]; 2]>,
+    /// Height of each foot's lowest sole corner above the ground under it `[L, R]`, m.
+    pub sole_clearance: Vec<[f64; 2]>,
     /// Muscle tensions, N, in `MuscleId` order.
     pub tensions: Vec<Vec<f64>>,
     /// Muscle activations, 0..1, in `MuscleId` order.
@@ -61,6 +63,9 @@ impl Trace {
             h.push(format!("heel_contact[{}]_N", side.as_str()));
             h.push(format!("toe_contact[{}]_N", side.as_str()));
         }
+        for side in Side::BOTH {
+            h.push(format!("sole_clearance[{}]_m", side.as_str()));
+        }
         for m in MuscleId::all() {
             h.push(format!("{}_tension_N", m.name()));
         }
@@ -89,6 +94,7 @@ impl Trace {
             for side in &self.contacts[i] {
                 row.extend_from_slice(side);
             }
+            row.extend_from_slice(&self.sole_clearance[i]);
             row.extend_from_slice(&self.tensions[i]);
             row.extend_from_slice(&self.activations[i]);
             row.extend_from_slice(&self.potentials[i]);

@@ -796,6 +796,37 @@ impl Biped {
         low
     }
 
+    /// The height of a foot's lowest sole corner above the ground surface under it
+    /// (obstacles included), m: the toe clearance of a swing, negative when sunk in.
+    pub fn sole_clearance(&self, side: Side) -> f64 {
+        let leg = &self.legs[side.index()];
+        let mut low = f64::INFINITY;
+        for (body, c) in [(leg.heel, leg.heel_collider), (leg.toe, leg.toe_collider)] {
+            let Some(co) = self.colliders.get(c) else {
+                continue;
+            };
+            let (Some(cuboid), Some(local)) = (co.shape().as_cuboid(), co.position_wrt_parent())
+            else {
+                continue;
+            };
+            // From the body's pose, not the collider's: rapier moves colliders to their
+            // bodies at the start of the next step.
+            let pose = *self.bodies[body].position() * *local;
+            let h = cuboid.half_extents;
+            for corner in [
+                V2::new(-h.x, -h.y),
+                V2::new(h.x, -h.y),
+                V2::new(h.x, h.y),
+                V2::new(-h.x, h.y),
+            ] {
+                let p = pose * corner;
+                let (x, y) = (p.x as f64, p.y as f64);
+                low = low.min(y - self.terrain.surface_at(x));
+            }
+        }
+        low
+    }
+
     /// Segment endpoints for drawing.
     pub fn pose(&self) -> Pose {
         let w = |b: RigidBodyHandle, p: V2| -> [f64; 2] {

@@ -58,6 +58,20 @@ impl Terrain {
         }
     }
 
+    /// Height of the ground's top surface at `x`, obstacles included, m: what a foot above
+    /// `x` would meet going straight down.
+    pub fn surface_at(&self, x: f64) -> f64 {
+        let mut h = self.height_at(x);
+        for o in &self.obstacles {
+            let [_, _, far_top, near_top] = self.obstacle_corners(o);
+            if (near_top[0]..=far_top[0]).contains(&x) {
+                let w = (x - near_top[0]) / (far_top[0] - near_top[0]);
+                h = h.max(near_top[1] + w * (far_top[1] - near_top[1]));
+            }
+        }
+        h
+    }
+
     /// Surface angle at `x`, radians.
     pub fn angle_at(&self, x: f64) -> f64 {
         if x <= self.slope_start {
@@ -256,6 +270,18 @@ mod tests {
             let e = text.parse::<Terrain>().unwrap_err().to_string();
             assert!(e.contains(needle), "{text}: {e}");
         }
+    }
+
+    #[test]
+    fn surface_includes_the_obstacle_tops() {
+        let t: Terrain = "obstacle:2:0.05".parse().unwrap();
+        assert_eq!(t.surface_at(1.9), 0.0);
+        assert!((t.surface_at(2.0 + OBSTACLE_LENGTH / 2.0) - 0.05).abs() < 1e-12);
+        assert_eq!(t.surface_at(2.0 + OBSTACLE_LENGTH + 0.01), 0.0);
+        let up: Terrain = "slope:10:1+obstacle:3:0.05".parse().unwrap();
+        let x = 3.0 + OBSTACLE_LENGTH / 2.0;
+        assert!(up.surface_at(x) > up.height_at(x) + 0.045);
+        assert_eq!(up.surface_at(2.5), up.height_at(2.5));
     }
 
     #[test]
