@@ -438,6 +438,9 @@ fn run_robustness_reports_seeded_jittered_copies() {
     assert!(runs
         .iter()
         .all(|d| d["walked_s"].as_f64().unwrap() <= 2.0 + 1e-9));
+    assert!(runs
+        .iter()
+        .all(|d| d.get("min_swing_clearance_m").is_some()));
     // The copies are drawn from the network's seed: the same command, the same numbers.
     let again = tempfile::tempdir().unwrap();
     run_biped_cli(again.path(), &args);

@@ -17,6 +17,8 @@ struct Draw {
     walked_s: f64,
     fell: bool,
     distance_m: f64,
+    /// The lowest mid-swing sole height of its strides, m (how near it came to stubbing).
+    min_swing_clearance_m: Option<f64>,
 }
 
 /// The values of `n` jittered copies, drawn in order so that they do not depend on threads.
@@ -53,6 +55,7 @@ fn run_one(
         walked_s: out.walked_s,
         fell: out.fell,
         distance_m: out.x_end - out.x_start,
+        min_swing_clearance_m: out.gait(None).min_swing_clearance_m,
     })
 }
 
@@ -123,6 +126,7 @@ pub(crate) fn robustness(
                 "fell": d.fell,
                 "walked_s": d.walked_s,
                 "distance_m": d.distance_m,
+                "min_swing_clearance_m": d.min_swing_clearance_m,
             })
         })
         .collect();
