@@ -24,7 +24,15 @@
 //!   `ground.contact_frequency` sets `static_contact_softness` (contacts with the fixed
 //!   terrain). At the default 45 Hz (damping ratio 2) the standing body sinks 2.4 mm, the
 //!   paper's 10 µm/N under half the body weight per foot (2.45 mm); the standing test prints
-//!   the sink it measures.
+//!   the sink it measures. Rapier's softness makes the contact's stiffness proportional to
+//!   the effective mass behind it, so the light toe block sinks much more when it carries the
+//!   body alone: about 29 mm under 250 N at push-off (`sole_clearance` in the trace), ten
+//!   times the paper's compliance.
+//! * **Terrain.** Every terrain's flat start is the very half-space of flat ground, and the
+//!   robot's colliders are numbered the same on every terrain (with one solver iteration the
+//!   contact solution depends on the constraint order), so a run is the flat-ground run bit
+//!   for bit until the robot meets the slope or obstacle. A downhill edge is convex: each of
+//!   its two half-spaces keeps only the contacts on its own side (a contact hook).
 //! * **Muscles.** Six linear Hill muscles per leg ([`LinearHill`], exact exponential update),
 //!   straight-line paths through attachment and via points; each straight piece pulls its two
 //!   end bodies towards each other with the muscle tension (equal and opposite forces).
@@ -36,7 +44,7 @@
 //! SI units. x forward, y up. Sensor angles are clinical: hip flexion +, knee flexion +, ankle
 //! dorsiflexion + (foot perpendicular to the shank = 0), in radians; velocities their time
 //! derivatives. Contact sensors report the normal force of the terrain on the heel or toe
-//! block, N (contact impulses of the step divided by dt).
+//! block, N (the normal impulses of the step's solved contacts divided by dt).
 //!
 //! # Determinism
 //! The same configuration, terrain and sequence of inputs give bit-identical trajectories:
