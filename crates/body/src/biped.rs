@@ -781,19 +781,8 @@ impl Biped {
 
     /// The lowest point of the feet relative to the ground under it, m (negative: sunk in).
     pub fn foot_clearance(&self) -> f64 {
-        let mut low = f64::INFINITY;
-        for leg in &self.legs {
-            for c in [leg.heel_collider, leg.toe_collider] {
-                let Some(aabb) = collider_aabb(&self.bodies, &self.colliders, c) else {
-                    continue;
-                };
-                let g = self
-                    .terrain
-                    .height_at((aabb.mins.x as f64 + aabb.maxs.x as f64) / 2.0);
-                low = low.min(aabb.mins.y as f64 - g);
-            }
-        }
-        low
+        self.sole_clearance(Side::L)
+            .min(self.sole_clearance(Side::R))
     }
 
     /// The height of a foot's lowest sole corner above the ground surface under it
