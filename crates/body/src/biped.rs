@@ -648,23 +648,30 @@ impl Biped {
         }
     }
 
-    fn contact_force(&self, collider: ColliderHandle) -> f64 {
-        let mut impulse = 0.0f64;
-        for pair in self.narrow_phase.contact_pairs_with(collider) {
-            impulse += solved_normal_impulse(pair).0;
-        }
-        impulse / self.dt
-    }
-
     fn read_sensors(&mut self) {
+        // One pass over the robot's contact pairs gives the ground force and the heel and toe
+        // impulses of both feet.
         let mut gf = [0.0f64; 2];
+        let mut foot = [[0.0f64; 2]; 2];
         for &c in &self.robot_colliders {
+            let part = self.legs.iter().enumerate().find_map(|(i, leg)| {
+                if c == leg.heel_collider {
+                    Some((i, 0))
+                } else if c == leg.toe_collider {
+                    Some((i, 1))
+                } else {
+                    None
+                }
+            });
             for pair in self.narrow_phase.contact_pairs_with(c) {
-                let j = solved_normal_impulse(pair).1;
+                let (magnitude, j) = solved_normal_impulse(pair);
                 // The impulse pushes collider2 along the normal, collider1 against it.
                 let s = if pair.collider2 == c { 1.0 } else { -1.0 };
                 gf[0] += s * j[0] / self.dt;
                 gf[1] += s * j[1] / self.dt;
+                if let Some((leg, block)) = part {
+                    foot[leg][block] += magnitude;
+                }
             }
         }
         self.ground_force = gf;
@@ -672,8 +679,8 @@ impl Biped {
             let leg = &self.legs[id.side().index()];
             let chain = [self.pelvis, leg.thigh, leg.shank, leg.heel];
             let v = match id.quantity() {
-                Quantity::HeelContact => self.contact_force(leg.heel_collider),
-                Quantity::ToeContact => self.contact_force(leg.toe_collider),
+                Quantity::HeelContact => foot[id.side().index()][0] / self.dt,
+                Quantity::ToeContact => foot[id.side().index()][1] / self.dt,
                 Quantity::Angle(j) => {
                     CLINICAL_SIGN[j] * rel_angle(&self.bodies, chain[j], chain[j + 1])
                 }
