@@ -373,6 +373,39 @@ fn tune_output_is_never_worse_than_its_start() {
     );
 }
 
+/// `--fall-pitch` shapes a search with a stricter fall: the committed walk rocks its pelvis
+/// by far more than 5°, so under that limit its start falls within the first second.
+#[test]
+fn tune_scores_against_the_stricter_fall_it_is_given() {
+    let dir = tmp();
+    let ck = dir.path().join("ck.json").display().to_string();
+    let out_file = dir.path().join("tuned.snn").display().to_string();
+    let search = |extra: &[&str]| {
+        let mut v = vec!["--population", "4", "--duration", "1", "--seed", "2"];
+        v.extend_from_slice(extra);
+        spinal(&tune_args(&ck, &out_file, &v))
+    };
+    let out = search(&["--generations", "1"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let loose = number_after(&stderr(&out), "start: cost ");
+    let out = search(&["--generations", "1", "--fall-pitch", "5"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let strict = number_after(&stderr(&out), "start: cost ");
+    assert!(strict > loose, "strict {strict} loose {loose}");
+    let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
+    assert!(tuned.contains("--fall-pitch 5"), "{tuned}");
+    // Resuming under another limit is another search.
+    let out = search(&["--generations", "2", "--fall-pitch", "6", "--resume"]);
+    assert_eq!(code(&out), 1);
+    assert!(stderr(&out).contains("--fall-pitch"), "{}", stderr(&out));
+    for bad in ["0", "NaN", "200"] {
+        let out = search(&["--generations", "1", "--fall-pitch", bad]);
+        assert_eq!(code(&out), 1, "{bad}");
+        let err = stderr(&out);
+        assert!(err.contains(&format!("--fall-pitch {bad}")), "{err}");
+    }
+}
+
 #[test]
 fn tune_writes_checks_and_resumes_only_the_same_search() {
     let dir = tmp();

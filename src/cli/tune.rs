@@ -78,6 +78,11 @@ pub(crate) struct Args {
     /// Body description (TOML); default: the built-in biped.
     #[arg(long)]
     body: Option<PathBuf>,
+    /// Shaping: score against a stricter fall, the pelvis pitch (degrees from its launch
+    /// pitch) past which a rollout has fallen, instead of the body's `fall.pitch_deg`; a gait
+    /// tuned to keep its pelvis within it has that margin where `spinal run` judges it.
+    #[arg(long)]
+    fall_pitch: Option<f64>,
     /// The human gait reference (folder or CSV) for the gait-shape stage.
     #[arg(long)]
     gait_reference: Option<PathBuf>,
@@ -339,7 +344,13 @@ fn run_inner(a: &Args) -> Result<(), String> {
     if terrains.is_empty() {
         return Err("--terrains: give at least one terrain".into());
     }
-    let body = body_config(a.body.as_deref())?;
+    let mut body = body_config(a.body.as_deref())?;
+    if let Some(p) = a.fall_pitch {
+        if !(p.is_finite() && p > 0.0 && p < 180.0) {
+            return Err(format!("--fall-pitch {p}: must be in 0..180 degrees"));
+        }
+        body.fall.pitch_deg = p;
+    }
     let body_id = body_digest(&body);
     let mut bodies = Vec::new();
     for &v in &a.launch_speeds {
@@ -471,7 +482,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         }
         if !ck.body.is_empty() && ck.body != body_id {
             return Err(format!(
-                "{}: the checkpoint's rollouts ran in another body; resume with the same --body",
+                "{}: the checkpoint's rollouts ran in another body; resume with the same --body and --fall-pitch",
                 a.checkpoint.display()
             ));
         }
@@ -666,6 +677,9 @@ fn search_flags(file: &Path, a: &Args, seed: u64) -> String {
     );
     if let Some(body) = &a.body {
         f += &format!(" --body {}", body.display());
+    }
+    if let Some(p) = a.fall_pitch {
+        f += &format!(" --fall-pitch {p}");
     }
     if !a.launch_speeds.is_empty() {
         let v: Vec<String> = a.launch_speeds.iter().map(f64::to_string).collect();
