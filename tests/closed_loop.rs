@@ -306,6 +306,7 @@ fn run_writes_summary_and_trace_with_the_contract_fields() {
         "knee_peak_flexion_phase",
         "swing_clearance_m",
         "min_swing_clearance_m",
+        "pelvis_pitch_deg",
         "joint_angle_correlation",
         "joint_angle_rms_deg",
         "realtime_factor",
@@ -317,6 +318,16 @@ fn run_writes_summary_and_trace_with_the_contract_fields() {
     }
     assert_eq!(s["fell"].as_bool() == Some(true), code == Some(3));
     assert_eq!(s["terrain"], "flat");
+    let pitch = &s["pelvis_pitch_deg"];
+    let at = |k: &str| {
+        pitch[k]
+            .as_f64()
+            .unwrap_or_else(|| panic!("pelvis_pitch_deg.{k}: {pitch}"))
+    };
+    assert!(
+        at("min") <= at("mean") && at("mean") <= at("max"),
+        "{pitch}"
+    );
     assert!(s["network_hash"]
         .as_str()
         .unwrap_or("")

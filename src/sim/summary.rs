@@ -26,6 +26,30 @@ impl From<[f64; 3]> for Joints {
     }
 }
 
+/// The lowest, highest and mean of a quantity over a run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Span {
+    /// Lowest.
+    pub min: f64,
+    /// Highest.
+    pub max: f64,
+    /// Mean.
+    pub mean: f64,
+}
+
+impl Span {
+    /// The span of `v`, `None` when it is empty.
+    #[must_use]
+    pub fn of(v: impl Iterator<Item = f64> + Clone) -> Option<Span> {
+        let n = v.clone().count();
+        (n > 0).then(|| Span {
+            min: v.clone().fold(f64::INFINITY, f64::min),
+            max: v.clone().fold(f64::NEG_INFINITY, f64::max),
+            mean: v.sum::<f64>() / n as f64,
+        })
+    }
+}
+
 /// The summary of one closed-loop run. Field names are part of the command-line contract.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
@@ -56,6 +80,10 @@ pub struct Summary {
     pub swing_clearance_m: Option<f64>,
     /// The lowest of those, m: how near the worst swing came to stubbing the ground.
     pub min_swing_clearance_m: Option<f64>,
+    /// The pelvis pitch over the run, degrees, + tilted back: with no torso only the hip
+    /// muscles hold the pelvis, and how far it rocks is how near the gait is to the fall
+    /// limit (`fall.pitch_deg` from its launch pitch).
+    pub pelvis_pitch_deg: Option<Span>,
     /// Correlation of the mean cycle with the human reference.
     pub joint_angle_correlation: Option<Joints>,
     /// RMS difference from the human reference, degrees.
@@ -124,6 +152,7 @@ impl Summary {
             knee_peak_flexion_phase: m.knee_peak_flexion_phase,
             swing_clearance_m: m.swing_clearance_m,
             min_swing_clearance_m: m.min_swing_clearance_m,
+            pelvis_pitch_deg: Span::of(out.trace.pelvis.iter().map(|p| p[2].to_degrees())),
             joint_angle_correlation: m.correlation.map(Joints::from),
             joint_angle_rms_deg: m.rms_deg.map(Joints::from),
             realtime_factor: if out.wall_s > 0.0 {
@@ -147,5 +176,17 @@ impl Summary {
             .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
         s.push('\n');
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Span;
+
+    #[test]
+    fn a_span_is_the_lowest_highest_and_mean() {
+        let s = Span::of([2.0, -1.0, 5.0, 2.0].into_iter()).expect("values");
+        assert_eq!((s.min, s.max, s.mean), (-1.0, 5.0, 2.0));
+        assert_eq!(Span::of(std::iter::empty()), None);
     }
 }
