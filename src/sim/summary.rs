@@ -28,7 +28,7 @@ impl From<[f64; 3]> for Joints {
 
 /// The lowest, highest and mean of a quantity over a run.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Span {
+pub struct Extent {
     /// Lowest.
     pub min: f64,
     /// Highest.
@@ -37,15 +37,18 @@ pub struct Span {
     pub mean: f64,
 }
 
-impl Span {
-    /// The span of `v`, `None` when it is empty.
+impl Extent {
+    /// The extent of `v` in one pass, `None` when it is empty.
     #[must_use]
-    pub fn of(v: impl Iterator<Item = f64> + Clone) -> Option<Span> {
-        let n = v.clone().count();
-        (n > 0).then(|| Span {
-            min: v.clone().fold(f64::INFINITY, f64::min),
-            max: v.clone().fold(f64::NEG_INFINITY, f64::max),
-            mean: v.sum::<f64>() / n as f64,
+    pub fn of(v: impl Iterator<Item = f64>) -> Option<Extent> {
+        let (n, min, max, sum) = v.fold(
+            (0usize, f64::INFINITY, f64::NEG_INFINITY, 0.0),
+            |(n, lo, hi, sum), x| (n + 1, lo.min(x), hi.max(x), sum + x),
+        );
+        (n > 0).then(|| Extent {
+            min,
+            max,
+            mean: sum / n as f64,
         })
     }
 }
@@ -83,7 +86,7 @@ pub struct Summary {
     /// The pelvis pitch over the run, degrees, + tilted back: with no torso only the hip
     /// muscles hold the pelvis, and how far it rocks is how near the gait is to the fall
     /// limit (`fall.pitch_deg` from its launch pitch).
-    pub pelvis_pitch_deg: Option<Span>,
+    pub pelvis_pitch_deg: Option<Extent>,
     /// Correlation of the mean cycle with the human reference.
     pub joint_angle_correlation: Option<Joints>,
     /// RMS difference from the human reference, degrees.
@@ -152,7 +155,7 @@ impl Summary {
             knee_peak_flexion_phase: m.knee_peak_flexion_phase,
             swing_clearance_m: m.swing_clearance_m,
             min_swing_clearance_m: m.min_swing_clearance_m,
-            pelvis_pitch_deg: Span::of(out.trace.pelvis.iter().map(|p| p[2].to_degrees())),
+            pelvis_pitch_deg: Extent::of(out.trace.pelvis.iter().map(|p| p[2].to_degrees())),
             joint_angle_correlation: m.correlation.map(Joints::from),
             joint_angle_rms_deg: m.rms_deg.map(Joints::from),
             realtime_factor: if out.wall_s > 0.0 {
@@ -181,12 +184,12 @@ impl Summary {
 
 #[cfg(test)]
 mod tests {
-    use super::Span;
+    use super::Extent;
 
     #[test]
-    fn a_span_is_the_lowest_highest_and_mean() {
-        let s = Span::of([2.0, -1.0, 5.0, 2.0].into_iter()).expect("values");
+    fn an_extent_is_the_lowest_highest_and_mean() {
+        let s = Extent::of([2.0, -1.0, 5.0, 2.0].into_iter()).expect("values");
         assert_eq!((s.min, s.max, s.mean), (-1.0, 5.0, 2.0));
-        assert_eq!(Span::of(std::iter::empty()), None);
+        assert_eq!(Extent::of(std::iter::empty()), None);
     }
 }
