@@ -373,8 +373,9 @@ fn tune_output_is_never_worse_than_its_start() {
     );
 }
 
-/// `--fall-pitch` shapes a search with a stricter fall: the committed walk rocks its pelvis
-/// by far more than 5°, so under that limit its start falls within the first second.
+/// `--fall-pitch` and `--fall-height` shape a search with a stricter fall: the committed
+/// walk rocks its pelvis by far more than 5° and its hip axis dips by far more than 1 % of
+/// its launch height, so under those limits its start falls within the first second.
 #[test]
 fn tune_scores_against_the_stricter_fall_it_is_given() {
     let dir = tmp();
@@ -388,21 +389,27 @@ fn tune_scores_against_the_stricter_fall_it_is_given() {
     let out = search(&["--generations", "1"]);
     assert_eq!(code(&out), 0, "{}", stderr(&out));
     let loose = number_after(&stderr(&out), "start: cost ");
-    let out = search(&["--generations", "1", "--fall-pitch", "5"]);
-    assert_eq!(code(&out), 0, "{}", stderr(&out));
-    let strict = number_after(&stderr(&out), "start: cost ");
-    assert!(strict > loose, "strict {strict} loose {loose}");
-    let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
-    assert!(tuned.contains("--fall-pitch 5"), "{tuned}");
-    // Resuming under another limit is another search.
-    let out = search(&["--generations", "2", "--fall-pitch", "6", "--resume"]);
-    assert_eq!(code(&out), 1);
-    assert!(stderr(&out).contains("--fall-pitch"), "{}", stderr(&out));
-    for bad in ["0", "NaN", "200"] {
-        let out = search(&["--generations", "1", "--fall-pitch", bad]);
-        assert_eq!(code(&out), 1, "{bad}");
-        let err = stderr(&out);
-        assert!(err.contains(&format!("--fall-pitch {bad}")), "{err}");
+    let cases: [(&str, &str, &str, &[&str]); 2] = [
+        ("--fall-pitch", "5", "6", &["0", "NaN", "200"]),
+        ("--fall-height", "0.99", "0.98", &["0", "1", "NaN", "1.5"]),
+    ];
+    for (flag, strict_limit, other_limit, bad) in cases {
+        let out = search(&["--generations", "1", flag, strict_limit]);
+        assert_eq!(code(&out), 0, "{}", stderr(&out));
+        let strict = number_after(&stderr(&out), "start: cost ");
+        assert!(strict > loose, "{flag}: strict {strict} loose {loose}");
+        let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
+        assert!(tuned.contains(&format!("{flag} {strict_limit}")), "{tuned}");
+        // Resuming under another limit is another search.
+        let out = search(&["--generations", "2", flag, other_limit, "--resume"]);
+        assert_eq!(code(&out), 1);
+        assert!(stderr(&out).contains(flag), "{}", stderr(&out));
+        for b in bad {
+            let out = search(&["--generations", "1", flag, b]);
+            assert_eq!(code(&out), 1, "{flag} {b}");
+            let err = stderr(&out);
+            assert!(err.contains(&format!("{flag} {b}")), "{err}");
+        }
     }
 }
 

@@ -83,6 +83,12 @@ pub(crate) struct Args {
     /// tuned to keep its pelvis within it has that margin where `spinal run` judges it.
     #[arg(long)]
     fall_pitch: Option<f64>,
+    /// Shaping: score against a higher fall, the fraction of its launch height above the
+    /// ground below which the hip axis has fallen, instead of the body's
+    /// `fall.height_fraction`; the lowest point of a stride is at double support, so a
+    /// higher floor asks for shorter steps.
+    #[arg(long)]
+    fall_height: Option<f64>,
     /// The human gait reference (folder or CSV) for the gait-shape stage.
     #[arg(long)]
     gait_reference: Option<PathBuf>,
@@ -351,6 +357,14 @@ fn run_inner(a: &Args) -> Result<(), String> {
         }
         body.fall.pitch_deg = p;
     }
+    if let Some(h) = a.fall_height {
+        if !(h.is_finite() && h > 0.0 && h < 1.0) {
+            return Err(format!(
+                "--fall-height {h}: must be a fraction of the launch height in 0..1"
+            ));
+        }
+        body.fall.height_fraction = h;
+    }
     let body_id = body_digest(&body);
     let mut bodies = Vec::new();
     for &v in &a.launch_speeds {
@@ -482,7 +496,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         }
         if !ck.body.is_empty() && ck.body != body_id {
             return Err(format!(
-                "{}: the checkpoint's rollouts ran in another body; resume with the same --body and --fall-pitch",
+                "{}: the checkpoint's rollouts ran in another body; resume with the same --body, --fall-pitch and --fall-height",
                 a.checkpoint.display()
             ));
         }
@@ -680,6 +694,9 @@ fn search_flags(file: &Path, a: &Args, seed: u64) -> String {
     }
     if let Some(p) = a.fall_pitch {
         f += &format!(" --fall-pitch {p}");
+    }
+    if let Some(h) = a.fall_height {
+        f += &format!(" --fall-height {h}");
     }
     if !a.launch_speeds.is_empty() {
         let v: Vec<String> = a.launch_speeds.iter().map(f64::to_string).collect();
