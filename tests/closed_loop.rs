@@ -242,6 +242,26 @@ fn biped_walks_over_the_obstacle_and_on_for_10_s() {
     );
 }
 
+/// A slope too gentle to matter (0.0001°, 2 cm over the 15 s walk) is walked as flat ground
+/// is, both ways. This holds only while the feet's contacts with a slope keep their place in
+/// the solver's order: with the slope's ground as a second collider the same walk fell within
+/// a second of the edge, on either side.
+#[test]
+fn a_slope_too_gentle_to_matter_is_walked_like_flat_ground() {
+    let ck = biped_network();
+    let flat = run(&ck, Lesion::default(), 15.0, Vec::new());
+    for t in ["slope:0.0001:5", "slope:-0.0001:5"] {
+        let terrain: Terrain = t.parse().unwrap();
+        let out = run_on(&ck, &terrain, Lesion::default(), 15.0, Vec::new());
+        assert!(!out.fell, "{t}: fell after {} s", out.walked_s);
+        let (d, d_flat) = (out.x_end - out.x_start, flat.x_end - flat.x_start);
+        assert!(
+            (d - d_flat).abs() < 0.05 * d_flat,
+            "{t}: {d} m against {d_flat} m on flat ground"
+        );
+    }
+}
+
 /// The paper's entrainment result over 10 s: with its heel and toe afferents the network
 /// walks the biped (and its rhythm generator alternates), without them the rhythm goes on
 /// but the biped falls.

@@ -123,6 +123,7 @@ impl Biped {
         let params = IntegrationParameters {
             dt: cfg.sim.dt as Real,
             num_solver_iterations: cfg.sim.solver_substeps as usize,
+            num_internal_pgs_iterations: cfg.sim.solver_iterations as usize,
             contact_recycling: false,
             max_ccd_substeps: 0,
             static_contact_softness: SpringCoefficients::new(

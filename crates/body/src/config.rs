@@ -84,6 +84,10 @@ pub struct BodyConfig {
     pub muscles: MusclesConfig,
 }
 
+fn one() -> u32 {
+    1
+}
+
 /// Integration settings.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -92,6 +96,12 @@ pub struct SimConfig {
     pub dt: f64,
     /// rapier's `num_solver_iterations`: solver substeps per step.
     pub solver_substeps: u32,
+    /// rapier's `num_internal_pgs_iterations`: projected Gauss–Seidel sweeps over the
+    /// constraints in each substep. With one sweep the contact impulses depend on the order
+    /// of the constraints (a slope's ground collider gives another order than flat ground's,
+    /// and changed a heel strike's force by a third); more sweeps converge them.
+    #[serde(default = "one")]
+    pub solver_iterations: u32,
     /// Gravitational acceleration, m/s² (pointing down).
     pub gravity: f64,
 }
@@ -405,6 +415,12 @@ impl BodyConfig {
             return Err(invalid(
                 "sim.solver_substeps",
                 format!("must be 1..=64, got {}", s.solver_substeps),
+            ));
+        }
+        if s.solver_iterations == 0 || s.solver_iterations > 64 {
+            return Err(invalid(
+                "sim.solver_iterations",
+                format!("must be 1..=64, got {}", s.solver_iterations),
             ));
         }
         check_nonneg("sim.gravity", s.gravity)?;

@@ -1,11 +1,9 @@
-//! The ground's colliders, and the contact hook that makes a downhill slope's edge convex.
+//! The ground's colliders, and the contact hook that keeps each part of a slope's ground to its
+//! own side of the edge.
 //!
-//! Every terrain's flat start is the same half-space as flat ground, inserted before the robot
-//! (see `Biped::new`), so that a run on any terrain is the flat-ground run, bit for bit, until
-//! the robot meets the slope or an obstacle. Uphill, the ground is the union of that half-space
-//! and the slope's (the slope's lies below the flat one before the slope starts). Downhill the
-//! ground is their intersection, which a set of colliders cannot express: there each half-space
-//! keeps only the contacts on its own side of the edge ([`GroundHooks`]).
+//! Every terrain's ground is inserted before the robot (see `Biped::new`), flat ground and a
+//! slope's as one collider, so that the feet's contacts keep their place in the solver's
+//! order on every terrain; obstacles come after the robot.
 
 use crate::terrain::Terrain;
 use rapier2d::math::Pose as Iso;
@@ -33,65 +31,80 @@ impl Span {
     }
 }
 
-/// The ground's colliders in insertion order, each with the span where it is the surface; the
-/// first is the flat half-space under the launch. All are solid (a foot that sinks through a
+/// The ground's colliders in insertion order, each with the span where each of its parts is
+/// the surface (indexed by sub-shape; a simple shape is part 0); the first is inserted under
+/// the launch, before the robot. All parts are solid (a foot that sinks through a
 /// zero-thickness polyline would meet its far side).
-pub(crate) fn ground_colliders(terrain: &Terrain) -> Vec<(ColliderBuilder, Span)> {
-    let flat = || ColliderBuilder::halfspace(rapier2d::na::Unit::new_unchecked(Vector::Y));
+///
+/// A slope is one compound collider of two half-spaces, flat before the edge and sloped
+/// after it, not two colliders: with one solver sweep the contact impulses depend on the
+/// order of the constraints, and a second ground collider put every contact past the edge
+/// in another place in that order. A heel strike on it then carried a third less force than
+/// the same strike on flat ground, and a walk tuned on flat ground fell within a second of
+/// a slope of 0.0001 degrees. Inside the compound, each half-space keeps only the contacts
+/// on its own side of the edge ([`GroundHooks`]): uphill, the slope's half-space lies just
+/// under the flat ground before the edge, within the depth a loaded soft contact sinks, and
+/// would push the feet up a second time; downhill, the edge is convex.
+pub(crate) fn ground_colliders(terrain: &Terrain) -> Vec<(ColliderBuilder, Vec<Span>)> {
+    let up = || rapier2d::na::Unit::new_unchecked(Vector::Y);
     if terrain.slope_deg == 0.0 {
-        return vec![(flat(), Span::All)];
+        return vec![(ColliderBuilder::halfspace(up()), vec![Span::All])];
     }
-    let start = terrain.slope_start;
-    let a = terrain.slope_deg.to_radians();
-    let slope = flat().position(Iso::new(Vector::new(start as Real, 0.0), a as Real));
-    if a > 0.0 {
-        vec![(flat(), Span::All), (slope, Span::All)]
-    } else {
-        let edge = start as Real;
-        vec![
-            (
-                flat().active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS),
-                Span::Before(edge),
-            ),
-            (
-                slope.active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS),
-                Span::After(edge),
-            ),
-        ]
-    }
+    let edge = terrain.slope_start as Real;
+    let a = terrain.slope_deg.to_radians() as Real;
+    let parts = vec![
+        (Iso::IDENTITY, SharedShape::halfspace(Vector::Y)),
+        (
+            Iso::new(Vector::new(edge, 0.0), a),
+            SharedShape::halfspace(Vector::Y),
+        ),
+    ];
+    vec![(
+        ColliderBuilder::compound(parts).active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS),
+        vec![Span::Before(edge), Span::After(edge)],
+    )]
 }
 
 /// The contact hook of the ground: every hooked ground collider keeps only the solver contacts
-/// whose point lies in its span.
+/// whose point lies in the span of the part they touch.
 #[derive(Debug, Default, Clone)]
 pub(crate) struct GroundHooks {
-    spans: Vec<(ColliderHandle, Span)>,
+    spans: Vec<(ColliderHandle, Vec<Span>)>,
 }
 
 impl GroundHooks {
-    /// Registers a ground collider; colliders with `Span::All` need no hook.
-    pub(crate) fn add(&mut self, collider: ColliderHandle, span: Span) {
-        if span != Span::All {
-            self.spans.push((collider, span));
+    /// Registers a ground collider; colliders whose parts all have `Span::All` need no hook.
+    pub(crate) fn add(&mut self, collider: ColliderHandle, spans: Vec<Span>) {
+        if spans.iter().any(|&s| s != Span::All) {
+            self.spans.push((collider, spans));
         }
     }
 
-    fn span_of(&self, c: ColliderHandle) -> Option<Span> {
-        self.spans.iter().find(|(h, _)| *h == c).map(|&(_, s)| s)
+    fn spans_of(&self, c: ColliderHandle) -> Option<&[Span]> {
+        self.spans
+            .iter()
+            .find(|(h, _)| *h == c)
+            .map(|(_, s)| s.as_slice())
     }
 }
 
 impl PhysicsHooks for GroundHooks {
     fn modify_solver_contacts(&self, context: &mut ContactModificationContext) {
-        let (span, ground_is_first) = match (
-            self.span_of(context.collider1),
-            self.span_of(context.collider2),
+        let (spans, ground_is_first) = match (
+            self.spans_of(context.collider1),
+            self.spans_of(context.collider2),
         ) {
             (Some(s), _) => (s, true),
             (None, Some(s)) => (s, false),
             (None, None) => return,
         };
         if let Some(m) = context.rigid_mut() {
+            let part = if ground_is_first {
+                m.manifold.subshape1
+            } else {
+                m.manifold.subshape2
+            } as usize;
+            let span = spans.get(part).copied().unwrap_or(Span::All);
             // Inside the hook the anchors are world-space points.
             m.solver_contacts.retain(|sc| {
                 let p = if ground_is_first {
@@ -137,10 +150,21 @@ mod tests {
 
     /// Whether `p` is inside the ground that `ground_colliders` builds for `terrain`.
     fn in_ground(terrain: &Terrain, p: [f64; 2]) -> bool {
-        ground_colliders(terrain).into_iter().any(|(b, span)| {
+        let q = Vector::new(p[0] as Real, p[1] as Real);
+        ground_colliders(terrain).into_iter().any(|(b, spans)| {
             let c = b.build();
-            let q = Vector::new(p[0] as Real, p[1] as Real);
-            span.holds(q.x) && c.shape().contains_point(c.position(), q)
+            match c.shape().as_compound() {
+                Some(compound) => {
+                    compound
+                        .shapes()
+                        .iter()
+                        .zip(&spans)
+                        .any(|((pose, part), span)| {
+                            span.holds(q.x) && part.contains_point(&(*c.position() * *pose), q)
+                        })
+                }
+                None => spans[0].holds(q.x) && c.shape().contains_point(c.position(), q),
+            }
         })
     }
 
@@ -173,8 +197,16 @@ mod tests {
         ] {
             let t: Terrain = t.parse().unwrap();
             let first = ground_colliders(&t).remove(0).0.build();
-            assert!(first.shape().as_halfspace().is_some(), "{t}");
             assert_eq!(first.position(), flat.position(), "{t}");
+            match first.shape().as_compound() {
+                // A slope's ground: its first part is the flat half-space, unmoved.
+                Some(c) => {
+                    let (pose, part) = &c.shapes()[0];
+                    assert_eq!(*pose, Iso::IDENTITY, "{t}");
+                    assert!(part.as_halfspace().is_some(), "{t}");
+                }
+                None => assert!(first.shape().as_halfspace().is_some(), "{t}"),
+            }
         }
     }
 

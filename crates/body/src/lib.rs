@@ -31,8 +31,11 @@
 //! * **Terrain.** Every terrain's flat start is the very half-space of flat ground, and the
 //!   robot's colliders are numbered the same on every terrain (with one solver iteration the
 //!   contact solution depends on the constraint order), so a run is the flat-ground run bit
-//!   for bit until the robot meets the slope or obstacle. A downhill edge is convex: each of
-//!   its two half-spaces keeps only the contacts on its own side (a contact hook).
+//!   for bit until the robot meets the slope or obstacle. A slope's ground is one collider,
+//!   a compound of the flat and the sloped half-space, inserted where flat ground is, so that
+//!   the feet's contacts on the slope keep their place in that order too (as a second
+//!   collider, a slope of 0.0001 degrees felled a walk tuned on flat ground); each half-space
+//!   keeps only the contacts on its own side of the edge (a contact hook).
 //! * **Muscles.** Six linear Hill muscles per leg ([`LinearHill`], exact exponential update),
 //!   straight-line paths through attachment and via points; each straight piece pulls its two
 //!   end bodies towards each other with the muscle tension (equal and opposite forces).

@@ -238,6 +238,10 @@ fn bad_body_files_name_the_field() {
         ),
         (good.replace("dt = 0.001", "dt = \"fast\""), "dt"),
         (
+            good.replace("solver_iterations = 1 ", "solver_iterations = 0 "),
+            "sim.solver_iterations",
+        ),
+        (
             good.replace("knee_deg = 5.0", "knee_deg = 170.0"),
             "launch.left.knee_deg",
         ),
@@ -253,6 +257,15 @@ fn bad_body_files_name_the_field() {
     assert_eq!(
         BodyConfig::from_toml_str(good).unwrap(),
         BodyConfig::default()
+    );
+    // A body file written before `sim.solver_iterations` existed gets rapier's one sweep.
+    let older = good.replace("solver_iterations = 1 ", "# ");
+    assert_eq!(
+        BodyConfig::from_toml_str(&older)
+            .unwrap()
+            .sim
+            .solver_iterations,
+        1
     );
 }
 
