@@ -242,23 +242,17 @@ fn biped_walks_over_the_obstacle_and_on_for_10_s() {
     );
 }
 
-/// A slope too gentle to matter (0.0001°, 2 cm over the 15 s walk) is walked as flat ground
-/// is, both ways. This holds only while the feet's contacts with a slope keep their place in
-/// the solver's order: with the slope's ground as a second collider the same walk fell within
-/// a second of the edge, on either side.
+/// The paper's slopes: up and down 5° (from 1 m) for 20 s each without falling, and forward
+/// at half the target speed or more.
 #[test]
-fn a_slope_too_gentle_to_matter_is_walked_like_flat_ground() {
+fn biped_walks_up_and_down_the_5_degree_slope_for_20_s() {
     let ck = biped_network();
-    let flat = run(&ck, Lesion::default(), 15.0, Vec::new());
-    for t in ["slope:0.0001:5", "slope:-0.0001:5"] {
+    for t in ["slope:5", "slope:-5"] {
         let terrain: Terrain = t.parse().unwrap();
-        let out = run_on(&ck, &terrain, Lesion::default(), 15.0, Vec::new());
+        let out = run_on(&ck, &terrain, Lesion::default(), 20.0, Vec::new());
         assert!(!out.fell, "{t}: fell after {} s", out.walked_s);
-        let (d, d_flat) = (out.x_end - out.x_start, flat.x_end - flat.x_start);
-        assert!(
-            (d - d_flat).abs() < 0.05 * d_flat,
-            "{t}: {d} m against {d_flat} m on flat ground"
-        );
+        let speed = (out.x_end - out.x_start) / out.walked_s;
+        assert!(speed >= MIN_WALKING_SPEED, "{t}: mean speed {speed} m/s");
     }
 }
 

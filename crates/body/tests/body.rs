@@ -328,3 +328,50 @@ fn a_terrain_is_flat_ground_bit_for_bit_until_its_feature() {
         );
     }
 }
+
+/// The contact sensors over the first `steps` ms of the driven biped on `terrain`.
+fn driven_contacts(terrain: &str, steps: usize) -> Vec<[f64; 4]> {
+    let cfg = BodyConfig::default();
+    let mut b = Biped::new(&cfg, &terrain.parse().unwrap()).unwrap();
+    let ids: Vec<MuscleId> = MuscleId::all().collect();
+    let contacts: Vec<SensorId> = ["heel_contact", "toe_contact"]
+        .iter()
+        .flat_map(|q| Side::BOTH.map(|s| SensorId::of(q, s).unwrap()))
+        .collect();
+    (0..steps)
+        .map(|i| {
+            for (k, &m) in ids.iter().enumerate() {
+                b.set_activation(m, 0.3 + 0.3 * ((i as f64) * 0.004 + k as f64).sin());
+            }
+            b.step();
+            let mut f = [0.0; 4];
+            for (v, &s) in f.iter_mut().zip(&contacts) {
+                *v = b.sensor(s);
+            }
+            f
+        })
+        .collect()
+}
+
+#[test]
+fn a_slope_too_gentle_to_matter_carries_the_feet_as_flat_ground_does() {
+    // The launch puts the front heel just past x = 0.1 m, so it strikes on the slope. With
+    // one solver sweep the impulses depend on the constraints' order; the slope's ground as
+    // a second collider put those contacts elsewhere in it, and the strike's force came out
+    // a third smaller than on flat ground.
+    let flat = driven_contacts("flat", 200);
+    let total: f64 = flat.iter().flatten().map(|f| f.abs()).sum();
+    assert!(total > 0.0);
+    for t in ["slope:0.0001:0.1", "slope:-0.0001:0.1"] {
+        let diff: f64 = driven_contacts(t, 200)
+            .iter()
+            .flatten()
+            .zip(flat.iter().flatten())
+            .map(|(a, b)| (a - b).abs())
+            .sum();
+        assert!(
+            diff < 0.01 * total,
+            "{t}: contact forces differ by {diff} N of {total} N"
+        );
+    }
+}
