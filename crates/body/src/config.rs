@@ -84,6 +84,8 @@ pub struct BodyConfig {
     pub muscles: MusclesConfig,
 }
 
+/// The default of `sim.solver_iterations`: rapier's, and what body files written before the
+/// field existed were simulated with.
 fn one() -> u32 {
     1
 }
@@ -98,8 +100,8 @@ pub struct SimConfig {
     pub solver_substeps: u32,
     /// rapier's `num_internal_pgs_iterations`: projected Gauss–Seidel sweeps over the
     /// constraints in each substep. With one sweep the contact impulses depend on the order
-    /// of the constraints (a slope's ground collider gives another order than flat ground's,
-    /// and changed a heel strike's force by a third); more sweeps converge them.
+    /// of the constraints (see the terrain notes in the crate docs); more sweeps converge them,
+    /// at some cost per step.
     #[serde(default = "one")]
     pub solver_iterations: u32,
     /// Gravitational acceleration, m/s² (pointing down).
