@@ -46,9 +46,9 @@ impl Span {
 /// under the flat ground before the edge, within the depth a loaded soft contact sinks, and
 /// would push the feet up a second time; downhill, the edge is convex.
 pub(crate) fn ground_colliders(terrain: &Terrain) -> Vec<(ColliderBuilder, Vec<Span>)> {
-    let up = || rapier2d::na::Unit::new_unchecked(Vector::Y);
     if terrain.slope_deg == 0.0 {
-        return vec![(ColliderBuilder::halfspace(up()), vec![Span::All])];
+        let up = rapier2d::na::Unit::new_unchecked(Vector::Y);
+        return vec![(ColliderBuilder::halfspace(up), vec![Span::All])];
     }
     let edge = terrain.slope_start as Real;
     let a = terrain.slope_deg.to_radians() as Real;

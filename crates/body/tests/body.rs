@@ -291,20 +291,28 @@ fn builds_on_every_terrain() {
 
 /// The launch under a fixed activation pattern: every sensor and the pelvis state, as bits,
 /// for `steps` steps of 1 ms.
-fn driven_trace(terrain: &str, steps: usize) -> Vec<u64> {
+/// Steps the biped on `terrain` for `steps` ms under fixed open-loop activations, calling
+/// `record` after every step.
+fn drive(terrain: &str, steps: usize, mut record: impl FnMut(&Biped)) {
     let cfg = BodyConfig::default();
     let mut b = Biped::new(&cfg, &terrain.parse().unwrap()).unwrap();
     let ids: Vec<MuscleId> = MuscleId::all().collect();
-    let mut trace = Vec::new();
     for i in 0..steps {
         for (k, &m) in ids.iter().enumerate() {
             b.set_activation(m, 0.3 + 0.3 * ((i as f64) * 0.004 + k as f64).sin());
         }
         b.step();
+        record(&b);
+    }
+}
+
+fn driven_trace(terrain: &str, steps: usize) -> Vec<u64> {
+    let mut trace = Vec::new();
+    drive(terrain, steps, |b| {
         trace.extend(SensorId::all().map(|s| b.sensor(s).to_bits()));
         let (x, y, p, v) = b.pelvis();
         trace.extend([x, y, p, v].map(f64::to_bits));
-    }
+    });
     trace
 }
 
@@ -329,28 +337,17 @@ fn a_terrain_is_flat_ground_bit_for_bit_until_its_feature() {
     }
 }
 
-/// The contact sensors over the first `steps` ms of the driven biped on `terrain`.
-fn driven_contacts(terrain: &str, steps: usize) -> Vec<[f64; 4]> {
-    let cfg = BodyConfig::default();
-    let mut b = Biped::new(&cfg, &terrain.parse().unwrap()).unwrap();
-    let ids: Vec<MuscleId> = MuscleId::all().collect();
+/// The four contact sensors after each of the first `steps` ms of [`drive`] on `terrain`.
+fn driven_contacts(terrain: &str, steps: usize) -> Vec<f64> {
     let contacts: Vec<SensorId> = ["heel_contact", "toe_contact"]
         .iter()
         .flat_map(|q| Side::BOTH.map(|s| SensorId::of(q, s).unwrap()))
         .collect();
-    (0..steps)
-        .map(|i| {
-            for (k, &m) in ids.iter().enumerate() {
-                b.set_activation(m, 0.3 + 0.3 * ((i as f64) * 0.004 + k as f64).sin());
-            }
-            b.step();
-            let mut f = [0.0; 4];
-            for (v, &s) in f.iter_mut().zip(&contacts) {
-                *v = b.sensor(s);
-            }
-            f
-        })
-        .collect()
+    let mut forces = Vec::new();
+    drive(terrain, steps, |b| {
+        forces.extend(contacts.iter().map(|&s| b.sensor(s)))
+    });
+    forces
 }
 
 #[test]
@@ -360,13 +357,12 @@ fn a_slope_too_gentle_to_matter_carries_the_feet_as_flat_ground_does() {
     // a second collider put those contacts elsewhere in it, and the strike's force came out
     // a third smaller than on flat ground.
     let flat = driven_contacts("flat", 200);
-    let total: f64 = flat.iter().flatten().map(|f| f.abs()).sum();
+    let total: f64 = flat.iter().map(|f| f.abs()).sum();
     assert!(total > 0.0);
     for t in ["slope:0.0001:0.1", "slope:-0.0001:0.1"] {
         let diff: f64 = driven_contacts(t, 200)
             .iter()
-            .flatten()
-            .zip(flat.iter().flatten())
+            .zip(&flat)
             .map(|(a, b)| (a - b).abs())
             .sum();
         assert!(
