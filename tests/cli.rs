@@ -466,7 +466,11 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
         assert!(stderr(&out).contains(option), "{}", stderr(&out));
     };
     refused("1.1,1.3", "1.2", "--launch-speeds");
-    for (flag, value) in [("--worst", None), ("--jitter", Some("3"))] {
+    for (flag, value) in [
+        ("--worst", None),
+        ("--jitter", Some("3")),
+        ("--survive", Some("slope:5")),
+    ] {
         let mut other: Vec<&str> = base.to_vec();
         other.push(flag);
         other.extend(value);
@@ -485,6 +489,19 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
         "networks/biped.body.toml",
         &other_body.display().to_string(),
         "--body",
+    );
+    // A condition scored on time walked alone is named in the header, and a bad one names
+    // its flag.
+    let out = with(&["--generations", "2", "--survive", "slope:-5"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
+    assert!(tuned.contains("--survive slope:-5"), "{tuned}");
+    let out = with(&["--generations", "2", "--survive", "slope:x"]);
+    assert_eq!(code(&out), 1);
+    assert!(
+        stderr(&out).contains("--survive slope:x"),
+        "{}",
+        stderr(&out)
     );
     // An assist that never ends leaves no unaided generation to take the result from.
     let out = with(&["--generations", "1"]);

@@ -45,6 +45,12 @@ pub(crate) struct Args {
     /// `--worst`).
     #[arg(long, default_value = "flat")]
     terrains: String,
+    /// Conditions scored on the time walked alone, comma-separated terrains added to
+    /// `--terrains`: a candidate must walk them for the whole rollout, but their distance,
+    /// speed, gait shape and effort do not count, so that a slope on which any gait is
+    /// slower does not pull the speed of the walk on the terrains that score it.
+    #[arg(long, default_value = "")]
+    survive: String,
     /// Launch speeds (m/s of the hip axis), comma-separated: every terrain is scored from
     /// each, so that a gait must settle from more than one initial state (default: the
     /// body file's).
@@ -120,6 +126,9 @@ struct Checkpoint {
     network_hash: String,
     tunables: Vec<String>,
     terrains: Vec<String>,
+    /// `--survive` (empty in checkpoints written before it existed: none).
+    #[serde(default)]
+    survive: Vec<String>,
     /// `--launch-speeds` (empty: the body file's).
     #[serde(default)]
     launch_speeds: Vec<f64>,
@@ -168,7 +177,8 @@ struct Problem<'a> {
     hi: Vec<f64>,
     /// The unit factor each value is written in ([`spinal_net::as_written`]).
     factors: Vec<f64>,
-    terrains: Vec<Terrain>,
+    /// Every condition's terrain, and whether it scores the time walked alone (`--survive`).
+    terrains: Vec<(Terrain, bool)>,
     /// The body once per launch speed.
     bodies: Vec<BodyConfig>,
     duration: f64,
@@ -213,6 +223,7 @@ impl Problem<'_> {
         wiring: &crate::sim::Wiring,
         body: &BodyConfig,
         terrain: &Terrain,
+        survive_only: bool,
         assist: f64,
     ) -> f64 {
         let Ok(mut lp) = ClosedLoop::new(&ck.spec, wiring.clone(), body, terrain) else {
@@ -231,7 +242,12 @@ impl Problem<'_> {
             None,
             self.reference.as_ref().ok_or_else(String::new),
         );
-        Stages::of(&out, &gait, self.duration).cost()
+        let stages = Stages::of(&out, &gait, self.duration);
+        if survive_only {
+            stages.time_walked_only().cost()
+        } else {
+            stages.cost()
+        }
     }
 
     /// Mean cost of the candidate's `--jitter` copies ([`Problem::copy_cost`]).
@@ -265,11 +281,19 @@ impl Problem<'_> {
         let costs: Vec<f64> = self
             .terrains
             .iter()
-            .flat_map(|t| bodies.iter().map(move |b| (t, b)))
-            .map(|(t, b)| self.rollout(&ck, &wiring, b, t, assist))
+            .flat_map(|(t, s)| bodies.iter().map(move |b| (t, *s, b)))
+            .map(|(t, s, b)| self.rollout(&ck, &wiring, b, t, s, assist))
             .collect();
         combine(&costs, self.worst)
     }
+}
+
+/// The terrains of a comma-separated list, as given.
+fn terrain_list(list: &str) -> Vec<String> {
+    list.split(',')
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .collect()
 }
 
 /// The offsets of `--jitter` copies in the unit cube: zero first (the candidate itself),
@@ -334,21 +358,22 @@ fn run_inner(a: &Args) -> Result<(), String> {
             a.generations
         ));
     }
-    let terrain_names: Vec<String> = a
-        .terrains
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .filter(|s| !s.is_empty())
-        .collect();
-    let mut terrains = Vec::new();
-    for t in &terrain_names {
-        terrains.push(
-            t.parse::<Terrain>()
-                .map_err(|e| format!("--terrains {t}: {e}"))?,
-        );
-    }
-    if terrains.is_empty() {
+    let terrain_names = terrain_list(&a.terrains);
+    let survive_names = terrain_list(&a.survive);
+    if terrain_names.is_empty() {
         return Err("--terrains: give at least one terrain".into());
+    }
+    let mut terrains = Vec::new();
+    for (flag, names, only) in [
+        ("--terrains", &terrain_names, false),
+        ("--survive", &survive_names, true),
+    ] {
+        for t in names {
+            let parsed = t
+                .parse::<Terrain>()
+                .map_err(|e| format!("{flag} {t}: {e}"))?;
+            terrains.push((parsed, only));
+        }
     }
     let mut body = body_config(a.body.as_deref())?;
     if let Some(p) = a.fall_pitch {
@@ -494,6 +519,13 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 ck.duration
             ));
         }
+        if ck.survive != survive_names {
+            return Err(format!(
+                "{}: the checkpoint scored the time walked alone on `{}`; resume with the same --survive",
+                a.checkpoint.display(),
+                ck.survive.join(",")
+            ));
+        }
         if !ck.body.is_empty() && ck.body != body_id {
             return Err(format!(
                 "{}: the checkpoint's rollouts ran in another body; resume with the same --body, --fall-pitch and --fall-height",
@@ -551,13 +583,18 @@ fn run_inner(a: &Args) -> Result<(), String> {
         b
     };
     eprintln!(
-        "tuning {} parameters of {}: population {}, seed {}, {} s rollouts on {}",
+        "tuning {} parameters of {}: population {}, seed {}, {} s rollouts on {}{}",
         paths.len(),
         a.file.display(),
         es.state().lambda,
         es.state().seed,
         a.duration,
-        terrain_names.join(",")
+        terrain_names.join(","),
+        if survive_names.is_empty() {
+            String::new()
+        } else {
+            format!(", time walked alone on {}", survive_names.join(","))
+        }
     );
     let started = Instant::now();
     while es.state().generation < a.generations {
@@ -589,6 +626,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
             network_hash: hash.clone(),
             tunables: paths.clone(),
             terrains: terrain_names.clone(),
+            survive: survive_names.clone(),
             launch_speeds: a.launch_speeds.clone(),
             perturb: a.perturb,
             worst: a.worst,
@@ -689,6 +727,9 @@ fn search_flags(file: &Path, a: &Args, seed: u64) -> String {
         a.duration,
         a.terrains
     );
+    if !a.survive.trim().is_empty() {
+        f += &format!(" --survive {}", a.survive);
+    }
     if let Some(body) = &a.body {
         f += &format!(" --body {}", body.display());
     }

@@ -89,6 +89,19 @@ impl Stages {
         }
     }
 
+    /// Only the time-walked stage, every other one at its best: a condition that must be
+    /// walked but whose speed and gait do not count (`spinal tune --survive`).
+    #[must_use]
+    pub fn time_walked_only(&self) -> Stages {
+        Stages {
+            survival: self.survival,
+            distance: 0.0,
+            speed: 0.0,
+            shape: 0.0,
+            effort: 0.0,
+        }
+    }
+
     /// The weighted sum.
     #[must_use]
     pub fn cost(&self) -> f64 {
@@ -198,6 +211,16 @@ mod tests {
         // The same cost everywhere is that cost either way.
         assert_eq!(combine(&[0.3; 4], true), 0.3);
         assert_eq!(combine(&[], false), f64::INFINITY);
+    }
+
+    #[test]
+    fn a_condition_scored_on_time_walked_alone_ignores_speed_and_shape() {
+        // A slow uphill walk of the whole rollout costs nothing; falling still costs.
+        let slow_walk = s(0.0, 0.3, 0.3, 0.4, 0.2);
+        assert_eq!(slow_walk.time_walked_only().cost(), 0.0);
+        let fell = s(0.5, 0.7, 0.1, 0.4, 0.2);
+        assert_eq!(fell.time_walked_only().cost(), 0.5 * WEIGHTS[0]);
+        assert!(fell.time_walked_only().cost() > slow_walk.cost());
     }
 
     #[test]
