@@ -2,7 +2,8 @@
 //! `spinal run` contract (files, exit codes, interface errors).
 
 use spinal::sim::{
-    alternates, fictive_spikes, ClosedLoop, Lesion, Outcome, RunOptions, Summary, Wiring,
+    alternates, fictive_spikes, ClosedLoop, GaitReference, Lesion, Outcome, RunOptions, Summary,
+    Wiring,
 };
 use spinal::tune::cost::MIN_WALKING_SPEED;
 use spinal_body::{
@@ -192,6 +193,29 @@ fn biped_walks_30_s_on_flat_ground() {
     assert!(speed >= MIN_WALKING_SPEED, "mean speed {speed} m/s");
     assert_steps_alternate(&out);
     assert_swing_clears_the_ground(&out);
+}
+
+/// The flat-ground targets, measured as `spinal run` reports them: mean speed
+/// 1.2 ± 0.1 m/s, stance 55–65 % of the cycle, the knee's peak flexion at 65–80 % of it, and
+/// (when the human reference is present) hip and knee angles correlated with it at r ≥ 0.8.
+#[test]
+fn flat_walk_meets_the_speed_and_gait_shape_targets() {
+    let ck = biped_network();
+    let out = run(&ck, Lesion::default(), 30.0, Vec::new());
+    assert!(!out.fell, "fell after {} s", out.walked_s);
+    let speed = (out.x_end - out.x_start) / out.walked_s;
+    assert!((1.1..=1.3).contains(&speed), "mean speed {speed} m/s");
+    let path = GaitReference::locate(None);
+    let reference = path.as_deref().and_then(|p| GaitReference::load(p).ok());
+    let m = out.gait(reference.as_ref());
+    let stance = m.stance_fraction.expect("strides");
+    assert!((0.55..=0.65).contains(&stance), "stance {stance}");
+    let knee = m.knee_peak_flexion_phase.expect("strides");
+    assert!((0.65..=0.80).contains(&knee), "knee peak at {knee}");
+    match m.correlation {
+        Some([hip, knee, _]) => assert!(hip >= 0.8 && knee >= 0.8, "r hip {hip} knee {knee}"),
+        None => eprintln!("skipped the correlation: ../shared/gait-reference not found"),
+    }
 }
 
 /// In the middle of every counted swing the foot is off the ground (a foot that drags
