@@ -186,24 +186,26 @@ fn fictive_rhythm_with_sensors_silent() {
 /// as walking, half the target).
 #[test]
 fn biped_walks_30_s_on_flat_ground() {
-    let ck = biped_network();
-    let out = run(&ck, Lesion::default(), 30.0, Vec::new());
-    assert!(!out.fell, "fell after {} s", out.walked_s);
-    let speed = (out.x_end - out.x_start) / out.walked_s;
+    let (out, speed) = walk_flat_30_s();
     assert!(speed >= MIN_WALKING_SPEED, "mean speed {speed} m/s");
     assert_steps_alternate(&out);
     assert_swing_clears_the_ground(&out);
 }
 
-/// The flat-ground targets, measured as `spinal run` reports them: mean speed
+/// The 30 s of `spinal run` on flat ground, which must not end in a fall; and its mean speed.
+fn walk_flat_30_s() -> (Outcome, f64) {
+    let out = run(&biped_network(), Lesion::default(), 30.0, Vec::new());
+    assert!(!out.fell, "fell after {} s", out.walked_s);
+    let speed = (out.x_end - out.x_start) / out.walked_s;
+    (out, speed)
+}
+
+/// The flat-ground targets (the paper's speed, human gait timing), as `spinal run` measures them: mean speed
 /// 1.2 ± 0.1 m/s, stance 55–65 % of the cycle, the knee's peak flexion at 65–80 % of it, and
 /// (when the human reference is present) hip and knee angles correlated with it at r ≥ 0.8.
 #[test]
 fn flat_walk_meets_the_speed_and_gait_shape_targets() {
-    let ck = biped_network();
-    let out = run(&ck, Lesion::default(), 30.0, Vec::new());
-    assert!(!out.fell, "fell after {} s", out.walked_s);
-    let speed = (out.x_end - out.x_start) / out.walked_s;
+    let (out, speed) = walk_flat_30_s();
     assert!((1.1..=1.3).contains(&speed), "mean speed {speed} m/s");
     let path = GaitReference::locate(None);
     let reference = path.as_deref().and_then(|p| GaitReference::load(p).ok());
