@@ -17,6 +17,9 @@
 //! on the other for 3.6 s before it fell).
 //!
 //! A rollout stops at a fall (early termination), so a short life is also a cheap one.
+//!
+//! A condition of `spinal tune --survive` scores the first stage alone
+//! ([`Stages::time_walked_only`]): it must be walked, at any speed and in any shape.
 
 use crate::sim::{GaitMetrics, Outcome};
 
