@@ -496,6 +496,30 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
     assert_eq!(code(&out), 0, "{}", stderr(&out));
     let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
     assert!(tuned.contains("--survive slope:-5"), "{tuned}");
+    // Its rollouts may be of another length, which is part of the search too.
+    let survive = ["--survive", "slope:-5", "--survive-duration"];
+    let out = with(&[&survive[..], &["0.2", "--generations", "2"]].concat());
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
+    assert!(tuned.contains("--survive-duration 0.2"), "{tuned}");
+    let out = with(&[&survive[..], &["0.25", "--generations", "3", "--resume"]].concat());
+    assert_eq!(code(&out), 1);
+    assert!(
+        stderr(&out).contains("--survive-duration"),
+        "{}",
+        stderr(&out)
+    );
+    for (extra, flag) in [
+        (
+            &["--survive-duration", "0.2"][..],
+            "no --survive conditions",
+        ),
+        (&[&survive[..], &["0"]].concat()[..], "--survive-duration 0"),
+    ] {
+        let out = with(&[extra, &["--generations", "2"]].concat());
+        assert_eq!(code(&out), 1);
+        assert!(stderr(&out).contains(flag), "{}", stderr(&out));
+    }
     let out = with(&["--generations", "2", "--survive", "slope:x"]);
     assert_eq!(code(&out), 1);
     assert!(

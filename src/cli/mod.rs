@@ -45,7 +45,8 @@ enum Command {
     /// Simulate the network alone (no body): spikes, potentials, raster and plots.
     Sim(sim::Args),
     /// Search a network's tune(...) values with CMA-ES.
-    Tune(tune::Args),
+    // Boxed: its many options would make every variant as large as it.
+    Tune(Box<tune::Args>),
 }
 
 /// Runs the command line and returns the process exit code.

@@ -51,6 +51,11 @@ pub(crate) struct Args {
     /// slower does not pull the speed of the walk on the terrains that score it.
     #[arg(long, default_value = "")]
     survive: String,
+    /// Simulated time of a `--survive` rollout, s (default: `--duration`): the walk may be
+    /// asked to last longer on the terrains that score it than on those it must only
+    /// survive, as a flat walk of 30 s and slopes of 20 s.
+    #[arg(long)]
+    survive_duration: Option<f64>,
     /// Launch speeds (m/s of the hip axis), comma-separated: every terrain is scored from
     /// each, so that a gait must settle from more than one initial state (default: the
     /// body file's).
@@ -129,6 +134,9 @@ struct Checkpoint {
     /// `--survive` (empty in checkpoints written before it existed: none).
     #[serde(default)]
     survive: Vec<String>,
+    /// `--survive-duration` (absent in checkpoints written before it existed: `duration`).
+    #[serde(default)]
+    survive_duration: Option<f64>,
     /// `--launch-speeds` (empty: the body file's).
     #[serde(default)]
     launch_speeds: Vec<f64>,
@@ -182,6 +190,8 @@ struct Problem<'a> {
     /// The body once per launch speed.
     bodies: Vec<BodyConfig>,
     duration: f64,
+    /// Rollout length of the `--survive` conditions.
+    survive_duration: f64,
     reference: Option<GaitReference>,
     /// Neurons that must alternate with the afferents silent (`--alternate`).
     alternate: Option<(NeuronId, NeuronId)>,
@@ -230,19 +240,24 @@ impl Problem<'_> {
             return WORST.cost();
         };
         lp.set_pitch_assist(assist);
-        let opts = RunOptions::scoring(self.duration);
+        let duration = if survive_only {
+            self.survive_duration
+        } else {
+            self.duration
+        };
+        let opts = RunOptions::scoring(duration);
         let Ok(out) = lp.run(&opts, &mut |_| {}) else {
             return WORST.cost();
         };
         let (_, gait): (Summary, GaitMetrics) = Summary::new(
             &out,
-            self.duration,
+            duration,
             String::new(),
             0,
             None,
             self.reference.as_ref().ok_or_else(String::new),
         );
-        let stages = Stages::of(&out, &gait, self.duration);
+        let stages = Stages::of(&out, &gait, duration);
         if survive_only {
             stages.time_walked_only().cost()
         } else {
@@ -332,6 +347,15 @@ fn run_inner(a: &Args) -> Result<(), String> {
         return Err(format!(
             "--duration {}: must be positive, at most 600 s",
             a.duration
+        ));
+    }
+    if a.survive_duration.is_some() && a.survive.trim().is_empty() {
+        return Err("--survive-duration: there are no --survive conditions to apply it to".into());
+    }
+    let survive_duration = a.survive_duration.unwrap_or(a.duration);
+    if !(survive_duration.is_finite() && survive_duration > 0.0 && survive_duration <= 600.0) {
+        return Err(format!(
+            "--survive-duration {survive_duration}: must be positive, at most 600 s"
         ));
     }
     if !(a.sigma.is_finite() && a.sigma > 0.0 && a.sigma <= 1.0) {
@@ -449,6 +473,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         terrains,
         bodies,
         duration: a.duration,
+        survive_duration,
         reference,
         worst: a.worst,
         offsets: jitter_offsets(a.jitter, a.jitter_scale, tun.len(), seed),
@@ -519,11 +544,14 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 ck.duration
             ));
         }
-        if ck.survive != survive_names {
+        if ck.survive != survive_names
+            || ck.survive_duration.unwrap_or(ck.duration) != survive_duration
+        {
             return Err(format!(
-                "{}: the checkpoint scored the time walked alone on `{}`; resume with the same --survive",
+                "{}: the checkpoint scored the time walked alone on `{}` for {} s; resume with the same --survive and --survive-duration",
                 a.checkpoint.display(),
-                ck.survive.join(",")
+                ck.survive.join(","),
+                ck.survive_duration.unwrap_or(ck.duration)
             ));
         }
         if !ck.body.is_empty() && ck.body != body_id {
@@ -593,7 +621,10 @@ fn run_inner(a: &Args) -> Result<(), String> {
         if survive_names.is_empty() {
             String::new()
         } else {
-            format!(", time walked alone on {}", survive_names.join(","))
+            format!(
+                ", time walked alone on {} ({survive_duration} s)",
+                survive_names.join(",")
+            )
         }
     );
     let started = Instant::now();
@@ -627,6 +658,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
             tunables: paths.clone(),
             terrains: terrain_names.clone(),
             survive: survive_names.clone(),
+            survive_duration: a.survive_duration,
             launch_speeds: a.launch_speeds.clone(),
             perturb: a.perturb,
             worst: a.worst,
@@ -729,6 +761,9 @@ fn search_flags(file: &Path, a: &Args, seed: u64) -> String {
     );
     if !a.survive.trim().is_empty() {
         f += &format!(" --survive {}", a.survive);
+    }
+    if let Some(d) = a.survive_duration {
+        f += &format!(" --survive-duration {d}");
     }
     if let Some(body) = &a.body {
         f += &format!(" --body {}", body.display());
