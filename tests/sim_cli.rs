@@ -305,3 +305,53 @@ fn run_cuts_named_afferents_and_refuses_unknown_ones() {
         stderr(&bad)
     );
 }
+
+#[test]
+fn run_launches_at_the_speed_asked_and_refuses_an_impossible_one() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    // The pelvis's forward velocity in the first recorded row.
+    let first_vx = |speed: &str| -> f64 {
+        let out = dir.path().join(speed);
+        let o = spinal(&[
+            "run",
+            "networks/biped.snn",
+            "--duration",
+            "0.05",
+            "--launch-speed",
+            speed,
+            "--out",
+            out.to_str().expect("utf-8 temp path"),
+            "--quiet",
+        ]);
+        assert!(matches!(o.status.code(), Some(0 | 3)), "{}", stderr(&o));
+        let trace = std::fs::read_to_string(out.join("trace.csv")).expect("trace.csv");
+        let mut lines = trace.lines();
+        let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+        let col = header
+            .iter()
+            .position(|h| *h == "pelvis_vx_mps")
+            .expect("pelvis_vx_mps column");
+        let row: Vec<&str> = lines.next().expect("a row").split(',').collect();
+        row[col].parse().expect("a number")
+    };
+    let (slow, fast) = (first_vx("0.6"), first_vx("1.4"));
+    assert!(
+        (slow - 0.6).abs() < 0.1 && (fast - 1.4).abs() < 0.1,
+        "{slow} {fast}"
+    );
+    for bad in ["9", "NaN"] {
+        let o = spinal(&[
+            "run",
+            "networks/biped.snn",
+            "--launch-speed",
+            bad,
+            "--quiet",
+        ]);
+        assert_eq!(o.status.code(), Some(1));
+        assert!(
+            stderr(&o).contains(&format!("--launch-speed {bad}")),
+            "{}",
+            stderr(&o)
+        );
+    }
+}

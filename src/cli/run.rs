@@ -29,6 +29,10 @@ pub(crate) struct Args {
     /// Body description (TOML); default: the built-in biped.
     #[arg(long)]
     body: Option<PathBuf>,
+    /// Launch speed of the hip axis, m/s, instead of the body's `launch.forward_velocity`:
+    /// whether the gait settles from another initial state.
+    #[arg(long)]
+    launch_speed: Option<f64>,
     /// The human gait reference (folder or CSV); default: $SPINAL_GAIT_REFERENCE or ../shared/gait-reference.
     #[arg(long)]
     gait_reference: Option<PathBuf>,
@@ -188,7 +192,13 @@ fn run_inner(a: &Args) -> Result<u8, String> {
         .terrain
         .parse()
         .map_err(|e| format!("--terrain {}: {e}", a.terrain))?;
-    let body = body_config(a.body.as_deref())?;
+    let mut body = body_config(a.body.as_deref())?;
+    if let Some(v) = a.launch_speed {
+        if !(v.is_finite() && (0.0..=5.0).contains(&v)) {
+            return Err(format!("--launch-speed {v}: must be in 0..5 m/s"));
+        }
+        body.launch.forward_velocity = v;
+    }
     let p = prepare(&a.file)?;
     let duration = a.duration.unwrap_or(p.canon.sim.duration);
     if !(duration.is_finite() && duration > 0.0 && duration <= 3600.0) {
