@@ -515,6 +515,10 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
             "no --survive conditions",
         ),
         (&[&survive[..], &["0"]].concat()[..], "--survive-duration 0"),
+        (
+            &["--launch-speeds", "9"][..],
+            "--launch-speeds 9: must be in 0..5 m/s",
+        ),
     ] {
         let out = with(&[extra, &["--generations", "2"]].concat());
         assert_eq!(code(&out), 1);

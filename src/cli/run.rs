@@ -130,6 +130,15 @@ pub(crate) fn body_config(path: Option<&Path>) -> Result<BodyConfig, String> {
     }
 }
 
+/// A launch speed given on the command line, m/s; the error names `flag`.
+pub(crate) fn launch_speed(flag: &str, v: f64) -> Result<f64, String> {
+    if v.is_finite() && (0.0..=5.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{flag} {v}: must be in 0..5 m/s"))
+    }
+}
+
 /// Neurons recorded for the report when the network has them (Fig. 4 of the paper).
 const FIG4: [(&str, &[&str]); 3] = [
     (
@@ -194,10 +203,7 @@ fn run_inner(a: &Args) -> Result<u8, String> {
         .map_err(|e| format!("--terrain {}: {e}", a.terrain))?;
     let mut body = body_config(a.body.as_deref())?;
     if let Some(v) = a.launch_speed {
-        if !(v.is_finite() && (0.0..=5.0).contains(&v)) {
-            return Err(format!("--launch-speed {v}: must be in 0..5 m/s"));
-        }
-        body.launch.forward_velocity = v;
+        body.launch.forward_velocity = launch_speed("--launch-speed", v)?;
     }
     let p = prepare(&a.file)?;
     let duration = a.duration.unwrap_or(p.canon.sim.duration);

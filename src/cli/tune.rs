@@ -4,7 +4,7 @@
 //! the best values are written into a copy of the network file (`-o`), with a header
 //! comment recording the command, seed, evaluations and wall time.
 
-use super::run::{body_config, prepare};
+use super::run::{body_config, launch_speed, prepare};
 use crate::sim::{
     alternates, fictive_spikes, ClosedLoop, GaitMetrics, GaitReference, RunOptions, Summary,
 };
@@ -417,11 +417,8 @@ fn run_inner(a: &Args) -> Result<(), String> {
     let body_id = body_digest(&body);
     let mut bodies = Vec::new();
     for &v in &a.launch_speeds {
-        if !(v.is_finite() && (0.0..=5.0).contains(&v)) {
-            return Err(format!("--launch-speeds {v}: must be in 0..5 m/s"));
-        }
         let mut b = body.clone();
-        b.launch.forward_velocity = v;
+        b.launch.forward_velocity = launch_speed("--launch-speeds", v)?;
         bodies.push(b);
     }
     if bodies.is_empty() {
