@@ -514,6 +514,10 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
             &["--survive-duration", "0.2"][..],
             "no --survive conditions",
         ),
+        (
+            &["--survive", ",", "--survive-duration", "0.2"][..],
+            "no --survive conditions",
+        ),
         (&[&survive[..], &["0"]].concat()[..], "--survive-duration 0"),
         (
             &["--launch-speeds", "9"][..],

@@ -349,9 +349,6 @@ fn run_inner(a: &Args) -> Result<(), String> {
             a.duration
         ));
     }
-    if a.survive_duration.is_some() && a.survive.trim().is_empty() {
-        return Err("--survive-duration: there are no --survive conditions to apply it to".into());
-    }
     let survive_duration = a.survive_duration.unwrap_or(a.duration);
     if !(survive_duration.is_finite() && survive_duration > 0.0 && survive_duration <= 600.0) {
         return Err(format!(
@@ -384,6 +381,10 @@ fn run_inner(a: &Args) -> Result<(), String> {
     }
     let terrain_names = terrain_list(&a.terrains);
     let survive_names = terrain_list(&a.survive);
+    // Checked on the parsed list: `--survive ,` names no condition either.
+    if a.survive_duration.is_some() && survive_names.is_empty() {
+        return Err("--survive-duration: there are no --survive conditions to apply it to".into());
+    }
     if terrain_names.is_empty() {
         return Err("--terrains: give at least one terrain".into());
     }
