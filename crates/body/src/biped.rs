@@ -7,7 +7,8 @@
 //!    state, and its tension is advanced exactly over `dt` with its activation held;
 //! 2. user forces are cleared and each muscle's tension is applied equal and opposite at the
 //!    two ends of every straight piece of its path (`add_force_at_point`);
-//! 3. rapier advances the bodies by `dt`;
+//! 3. each hinge's limit constraint is kept only while the hinge is past it (it acts on
+//!    nothing inside), and rapier advances the bodies by `dt`;
 //! 4. contact forces (impulses of this step / dt) and joint sensors are read into the cache
 //!    that [`Biped::sensor`] returns.
 
@@ -89,6 +90,10 @@ pub struct Biped {
     assist_kp: f64,
     /// The ground's contact hook (a downhill slope's edge).
     hooks: GroundHooks,
+    /// Every hinge and its limits in rapier's sense, for [`Biped::gate_limits`].
+    hinges: Vec<(MultibodyJointHandle, [Real; 2])>,
+    /// Off only in the test that compares gated and ungated limits.
+    gate: bool,
 }
 
 /// Foot geometry kept for drawing: heel back-bottom and hinge in the heel frame, toe tip in the
@@ -201,6 +206,7 @@ impl Biped {
             ),
         );
         let mut robot_bodies = vec![pelvis];
+        let mut hinges = Vec::with_capacity(8);
 
         let f = &cfg.foot;
         let toe_len = f.length - f.heel_length;
@@ -286,31 +292,31 @@ impl Biped {
                 (
                     pelvis,
                     thigh,
-                    revolute([0.0, 0.0], [deg(j.hip_deg[0]), deg(j.hip_deg[1])]),
+                    [0.0, 0.0],
+                    [deg(j.hip_deg[0]), deg(j.hip_deg[1])],
                 ),
                 (
                     thigh,
                     shank,
-                    revolute([0.0, -tl], [-deg(j.knee_deg[1]), -deg(j.knee_deg[0])]),
+                    [0.0, -tl],
+                    [-deg(j.knee_deg[1]), -deg(j.knee_deg[0])],
                 ),
                 (
                     shank,
                     heel,
-                    revolute([0.0, -sl], [deg(j.ankle_deg[0]), deg(j.ankle_deg[1])]),
+                    [0.0, -sl],
+                    [deg(j.ankle_deg[0]), deg(j.ankle_deg[1])],
                 ),
-                (
-                    heel,
-                    toe,
-                    revolute(hinge, [deg(j.toe_deg[0]), deg(j.toe_deg[1])]),
-                ),
+                (heel, toe, hinge, [deg(j.toe_deg[0]), deg(j.toe_deg[1])]),
             ];
-            for (a, b, joint) in joints {
-                multibody_joints
-                    .insert(a, b, joint, true)
+            for (a, b, anchor, limits) in joints {
+                let handle = multibody_joints
+                    .insert(a, b, revolute(anchor, limits), true)
                     .ok_or_else(|| BodyError::Invalid {
                         field: "joints".into(),
                         message: "the multibody rejected a joint".into(),
                     })?;
+                hinges.push((handle, limits));
             }
             robot_bodies.extend([thigh, shank, heel, toe]);
             legs.push(Leg {
@@ -517,6 +523,8 @@ impl Biped {
             terrain: terrain.clone(),
             assist_kp: 0.0,
             hooks,
+            hinges,
+            gate: true,
         };
         biped.measure_muscles();
         biped.read_sensors();
@@ -557,6 +565,33 @@ impl Biped {
     /// tune into a gait; the network that comes out must walk without it.
     pub fn set_pitch_assist(&mut self, kp: f64) {
         self.assist_kp = if kp.is_finite() { kp.max(0.0) } else { 0.0 };
+    }
+
+    /// Turns each hinge's limit constraint on only while the hinge is past its limit.
+    ///
+    /// rapier builds a limit's constraint, with a solve against the whole multibody's mass
+    /// matrix, every step, yet lets it push only while the joint coordinate it reads at the
+    /// start of the step lies outside the limits (its impulse bounds are `[0, 0]` inside).
+    /// Inside, the constraint applies a zero impulse and changes nothing; leaving it out
+    /// gives the same motion without its cost (a sixth of the body's time).
+    fn gate_limits(&mut self) {
+        if !self.gate {
+            return;
+        }
+        for &(handle, [lo, hi]) in &self.hinges {
+            let Some((mb, link)) = self.multibody_joints.get_mut_internal(handle) else {
+                continue;
+            };
+            let Some(link) = mb.link_mut(link) else {
+                continue;
+            };
+            let q = link.joint.coords()[2];
+            let outside = q < lo || hi < q;
+            link.joint
+                .data
+                .limit_axes
+                .set(JointAxesMask::ANG_X, outside);
+        }
     }
 
     /// Advances muscles and physics by one step (`sim.dt`).
@@ -603,6 +638,7 @@ impl Biped {
             }
         }
         // 3. Physics.
+        self.gate_limits();
         self.pipeline.step(
             self.gravity,
             &self.params,
@@ -977,5 +1013,54 @@ mod tests {
         let va = b.bodies[front.heel].velocity_at_point(ankle);
         assert!(va.x.abs() < 1e-4, "{va:?}");
         assert!(b.bodies[b.pelvis].linvel().y < 0.0);
+    }
+
+    /// Every body's pose and velocity, bit for bit.
+    fn state(b: &Biped) -> Vec<u64> {
+        let mut out = Vec::new();
+        for (_, rb) in b.bodies.iter() {
+            let t = rb.translation();
+            let v = rb.linvel();
+            for x in [t.x, t.y, rb.rotation().angle(), v.x, v.y, rb.angvel()] {
+                out.push(f64::from(x).to_bits());
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn gated_limits_move_the_body_exactly_as_limits_always_on() {
+        // Unactuated, the biped folds onto its hinge limits; with the flexors of one leg
+        // and the extensors of the other fully on, it also drives hinges into them.
+        for drive in [false, true] {
+            let cfg = BodyConfig::default();
+            let mut gated = Biped::new(&cfg, &Terrain::flat()).unwrap();
+            let mut always = Biped::new(&cfg, &Terrain::flat()).unwrap();
+            always.gate = false;
+            if drive {
+                for m in MuscleId::all() {
+                    let a = ((m.kind_index() + m.side().index()) % 2) as f64;
+                    gated.set_activation(m, a);
+                    always.set_activation(m, a);
+                }
+            }
+            let mut engaged = 0;
+            for _ in 0..1500 {
+                gated.step();
+                always.step();
+                engaged += gated
+                    .hinges
+                    .iter()
+                    .filter(|&&(h, _)| {
+                        let (mb, link) = gated.multibody_joints.get(h).unwrap();
+                        let j = &mb.link(link).unwrap().joint.data;
+                        j.limit_axes.contains(JointAxesMask::ANG_X)
+                    })
+                    .count();
+                assert_eq!(state(&gated), state(&always), "at {} s", gated.time());
+            }
+            // The comparison means something only if some limit acted.
+            assert!(engaged > 0, "no hinge reached a limit (drive {drive})");
+        }
     }
 }
