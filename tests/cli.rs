@@ -509,7 +509,17 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
         "{}",
         stderr(&out)
     );
+    // So may a speed floor on the scored conditions.
+    let out = with(&["--min-speed", "1.1", "--generations", "2"]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
+    assert!(tuned.contains("--min-speed 1.1"), "{tuned}");
+    let out = with(&["--min-speed", "1.05", "--generations", "3", "--resume"]);
+    assert_eq!(code(&out), 1);
+    assert!(stderr(&out).contains("--min-speed"), "{}", stderr(&out));
     for (extra, flag) in [
+        (&["--min-speed", "0"][..], "--min-speed 0: must be a speed"),
+        (&["--min-speed", "NaN"][..], "--min-speed NaN: must be a speed"),
         (
             &["--survive-duration", "0.2"][..],
             "no --survive conditions",

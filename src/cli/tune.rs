@@ -56,6 +56,12 @@ pub(crate) struct Args {
     /// survive, as a flat walk of 30 s and slopes of 20 s.
     #[arg(long)]
     survive_duration: Option<f64>,
+    /// A speed floor, m/s, on the conditions of `--terrains`: a rollout whose mean speed is
+    /// under it has the fraction it falls short added to its time-walked stage, as if it
+    /// had stopped walking that much sooner, so that a search for a sturdier gait cannot
+    /// buy it by walking slower (the distance stage alone weighs 100× less than a fall).
+    #[arg(long)]
+    min_speed: Option<f64>,
     /// Launch speeds (m/s of the hip axis), comma-separated: every terrain is scored from
     /// each, so that a gait must settle from more than one initial state (default: the
     /// body file's).
@@ -137,6 +143,9 @@ struct Checkpoint {
     /// `--survive-duration` (absent in checkpoints written before it existed: `duration`).
     #[serde(default)]
     survive_duration: Option<f64>,
+    /// `--min-speed` (absent in checkpoints written before it existed: none).
+    #[serde(default)]
+    min_speed: Option<f64>,
     /// `--launch-speeds` (empty: the body file's).
     #[serde(default)]
     launch_speeds: Vec<f64>,
@@ -192,6 +201,8 @@ struct Problem<'a> {
     duration: f64,
     /// Rollout length of the `--survive` conditions.
     survive_duration: f64,
+    /// `--min-speed` on the scored conditions.
+    min_speed: Option<f64>,
     reference: Option<GaitReference>,
     /// Neurons that must alternate with the afferents silent (`--alternate`).
     alternate: Option<(NeuronId, NeuronId)>,
@@ -260,6 +271,10 @@ impl Problem<'_> {
         let stages = Stages::of(&out, &gait, duration);
         if survive_only {
             stages.time_walked_only().cost()
+        } else if let Some(floor) = self.min_speed {
+            stages
+                .with_speed_floor(crate::tune::cost::mean_speed(&out, duration), floor)
+                .cost()
         } else {
             stages.cost()
         }
@@ -354,6 +369,11 @@ fn run_inner(a: &Args) -> Result<(), String> {
         return Err(format!(
             "--survive-duration {survive_duration}: must be positive, at most 600 s"
         ));
+    }
+    if let Some(v) = a.min_speed {
+        if !(v.is_finite() && v > 0.0 && v <= 5.0) {
+            return Err(format!("--min-speed {v}: must be a speed in (0, 5] m/s"));
+        }
     }
     if !(a.sigma.is_finite() && a.sigma > 0.0 && a.sigma <= 1.0) {
         return Err(format!("--sigma {}: must be in (0, 1]", a.sigma));
@@ -472,6 +492,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         bodies,
         duration: a.duration,
         survive_duration,
+        min_speed: a.min_speed,
         reference,
         worst: a.worst,
         offsets: jitter_offsets(a.jitter, a.jitter_scale, tun.len(), seed),
@@ -552,6 +573,14 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 ck.survive_duration.unwrap_or(ck.duration)
             ));
         }
+        if ck.min_speed != a.min_speed {
+            return Err(format!(
+                "{}: the checkpoint's speed floor was {}; resume with the same --min-speed",
+                a.checkpoint.display(),
+                ck.min_speed
+                    .map_or_else(|| "none".to_string(), |v| format!("{v} m/s"))
+            ));
+        }
         if !ck.body.is_empty() && ck.body != body_id {
             return Err(format!(
                 "{}: the checkpoint's rollouts ran in another body; resume with the same --body, --fall-pitch and --fall-height",
@@ -623,7 +652,9 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 ", time walked alone on {} ({survive_duration} s)",
                 survive_names.join(",")
             )
-        }
+        } + &a
+            .min_speed
+            .map_or_else(String::new, |v| format!(", speed floor {v} m/s"))
     );
     let started = Instant::now();
     while es.state().generation < a.generations {
@@ -657,6 +688,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
             terrains: terrain_names.clone(),
             survive: survive_names.clone(),
             survive_duration: a.survive_duration,
+            min_speed: a.min_speed,
             launch_speeds: a.launch_speeds.clone(),
             perturb: a.perturb,
             worst: a.worst,
@@ -762,6 +794,9 @@ fn search_flags(file: &Path, a: &Args, seed: u64) -> String {
     }
     if let Some(d) = a.survive_duration {
         f += &format!(" --survive-duration {d}");
+    }
+    if let Some(v) = a.min_speed {
+        f += &format!(" --min-speed {v}");
     }
     if let Some(body) = &a.body {
         f += &format!(" --body {}", body.display());

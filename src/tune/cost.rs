@@ -19,7 +19,9 @@
 //! A rollout stops at a fall (early termination), so a short life is also a cheap one.
 //!
 //! A condition of `spinal tune --survive` scores the first stage alone
-//! ([`Stages::time_walked_only`]): it must be walked, at any speed and in any shape.
+//! ([`Stages::time_walked_only`]): it must be walked, at any speed and in any shape. With
+//! `spinal tune --min-speed` a scored condition slower than the floor also adds the
+//! fraction it falls short to the first stage ([`Stages::with_speed_floor`]).
 
 use crate::sim::{GaitMetrics, Outcome};
 
@@ -58,7 +60,7 @@ impl Stages {
     pub fn of(out: &Outcome, gait: &GaitMetrics, duration: f64) -> Stages {
         let walked = out.walked_s.clamp(0.0, duration);
         let d = out.x_end - out.x_start;
-        let speed = if walked > 0.0 { d / walked } else { 0.0 };
+        let speed = mean_speed(out, duration);
         let mut shape_terms = Vec::with_capacity(5);
         match gait.correlation {
             Some(c) => shape_terms.extend(c.iter().map(|r| (1.0 - r.clamp(-1.0, 1.0)) / 2.0)),
@@ -92,6 +94,18 @@ impl Stages {
         }
     }
 
+    /// `spinal tune --min-speed`: the fraction by which the rollout's mean speed falls short
+    /// of `floor` is added to the time-walked stage (at most 1), so that 5 % too slow costs
+    /// as much as stopping 5 % of the rollout early. Unchanged at or above the floor.
+    #[must_use]
+    pub fn with_speed_floor(self, speed: f64, floor: f64) -> Stages {
+        let short = ((floor - speed) / floor).max(0.0);
+        Stages {
+            survival: (self.survival + short).min(1.0),
+            ..self
+        }
+    }
+
     /// Only the time-walked stage, every other one at its best: a condition that must be
     /// walked but whose speed and gait do not count (`spinal tune --survive`).
     #[must_use]
@@ -116,6 +130,17 @@ impl Stages {
             self.effort,
         ];
         t.iter().zip(WEIGHTS).map(|(v, w)| v * w).sum()
+    }
+}
+
+/// Mean speed over the time walked (at most `duration`), m/s; 0 when none was.
+#[must_use]
+pub fn mean_speed(out: &Outcome, duration: f64) -> f64 {
+    let walked = out.walked_s.clamp(0.0, duration);
+    if walked > 0.0 {
+        (out.x_end - out.x_start) / walked
+    } else {
+        0.0
     }
 }
 
@@ -235,5 +260,25 @@ mod tests {
         assert_eq!(credited_walk(10.0, 12.0), 10.0);
         // Walking 3 s then falling scores less than walking 5 s then falling.
         assert!(credited_walk(3.0, 3.6) < credited_walk(5.0, 6.0));
+    }
+
+    #[test]
+    fn a_speed_under_the_floor_costs_like_time_not_walked() {
+        let walk = s(0.0, 0.12, 0.12, 0.3, 0.2);
+        // At or above the floor: unchanged.
+        assert_eq!(walk.with_speed_floor(1.12, 1.1), walk);
+        assert_eq!(walk.with_speed_floor(1.1, 1.1), walk);
+        // 5 % under it: as if 5 % of the rollout had not been walked.
+        let slow = walk.with_speed_floor(1.045, 1.1);
+        assert!((slow.survival - 0.05).abs() < 1e-12, "{slow:?}");
+        assert_eq!((slow.distance, slow.speed), (walk.distance, walk.speed));
+        assert!(slow.cost() > s(0.04, 1.0, 1.0, 1.0, 1.0).cost());
+        // Never past the worst of the stage.
+        assert_eq!(
+            s(0.9, 1.0, 1.0, 1.0, 1.0)
+                .with_speed_floor(0.0, 1.1)
+                .survival,
+            1.0
+        );
     }
 }
