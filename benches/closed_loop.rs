@@ -1,6 +1,7 @@
 //! The whole closed loop on one core: networks/biped.snn coupled to the biped, one
 //! simulated second per iteration (1000 physics steps, 10 000 network steps). The
-//! real-time factor is 1 s divided by the time per iteration; the goal is ≥ 150×.
+//! real-time factor is 1 s divided by the time per iteration; the goal is ≥ 150×. Beside it,
+//! the network's 10 000 steps alone.
 //! Results: benches/CLOSED_LOOP.md.
 
 // criterion_group! defines an undocumented public function.
@@ -32,6 +33,20 @@ fn closed_loop(c: &mut Criterion) {
                     lp.step().expect("no divergence");
                 }
                 lp
+            },
+            criterion::BatchSize::LargeInput,
+        );
+    });
+    // The network alone, its inputs at 0 (the fictive rhythm): how much of the loop is
+    // the kernel's.
+    g.bench_function("biped_network_1s", |b| {
+        b.iter_batched(
+            || spinal_kernel::Kernel::new(&ck.spec).expect("builds"),
+            |mut k| {
+                for _ in 0..10_000 {
+                    k.step().expect("no divergence");
+                }
+                k
             },
             criterion::BatchSize::LargeInput,
         );

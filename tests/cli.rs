@@ -519,7 +519,10 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
     assert!(stderr(&out).contains("--min-speed"), "{}", stderr(&out));
     for (extra, flag) in [
         (&["--min-speed", "0"][..], "--min-speed 0: must be a speed"),
-        (&["--min-speed", "NaN"][..], "--min-speed NaN: must be a speed"),
+        (
+            &["--min-speed", "NaN"][..],
+            "--min-speed NaN: must be a speed",
+        ),
         (
             &["--survive-duration", "0.2"][..],
             "no --survive conditions",

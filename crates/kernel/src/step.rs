@@ -368,10 +368,34 @@ fn membrane_blocks<const LEAK_ONLY: bool, const UNIFORM: bool, const SHARED: boo
     for base in (0..full).step_by(BLOCK) {
         block::<BLOCK, LEAK_ONLY, UNIFORM, SHARED>(&mut s, base);
     }
-    for base in full..n {
-        block::<1, LEAK_ONLY, UNIFORM, SHARED>(&mut s, base);
-    }
+    tail::<LEAK_ONLY, UNIFORM, SHARED>(&mut s, full, n - full);
     hold_refractory::<UNIFORM>(s, refr)
+}
+
+/// The last `len < BLOCK` neurons from `base`, as one block of that size: a network of a few
+/// dozen neurons spends as much on its tail, neuron by neuron, as on its full blocks.
+#[inline(always)]
+fn tail<const LEAK_ONLY: bool, const UNIFORM: bool, const SHARED: bool>(
+    s: &mut Plain<'_>,
+    base: usize,
+    len: usize,
+) {
+    match len {
+        0 => {}
+        1 => block::<1, LEAK_ONLY, UNIFORM, SHARED>(s, base),
+        2 => block::<2, LEAK_ONLY, UNIFORM, SHARED>(s, base),
+        3 => block::<3, LEAK_ONLY, UNIFORM, SHARED>(s, base),
+        4 => block::<4, LEAK_ONLY, UNIFORM, SHARED>(s, base),
+        5 => block::<5, LEAK_ONLY, UNIFORM, SHARED>(s, base),
+        6 => block::<6, LEAK_ONLY, UNIFORM, SHARED>(s, base),
+        7 => block::<7, LEAK_ONLY, UNIFORM, SHARED>(s, base),
+        // Only if BLOCK grows past 8.
+        _ => {
+            for i in base..base + len {
+                block::<1, LEAK_ONLY, UNIFORM, SHARED>(s, i);
+            }
+        }
+    }
 }
 
 /// The plain pass where only the leak conducts, every neuron has the same parameters, and
@@ -413,9 +437,7 @@ fn membrane_one_current<const UNIFORM: bool>(k: &mut Kernel) -> Option<(u32, f64
             }
         }
     }
-    for base in full..n {
-        block::<1, true, UNIFORM, true>(&mut s, base);
-    }
+    tail::<true, UNIFORM, true>(&mut s, full, n - full);
     hold_refractory::<UNIFORM>(s, refr)
 }
 

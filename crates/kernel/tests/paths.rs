@@ -139,3 +139,25 @@ fn divergence_names_the_same_neuron() {
     assert_eq!(d.map(|d| d.0), Some(37));
     same(&spec, 10);
 }
+
+#[test]
+fn every_tail_length_of_a_small_network() {
+    // A network of n neurons ends in a block of n mod 8 (the plain pass's tail): each length
+    // from 1 to 7, current and conductance synapses.
+    for n in 33..=39 {
+        let spiked = same(&random_network(n, 10, n as u64), 3_000)
+            + same(&random_network_conductance(n, 10, n as u64), 3_000);
+        assert!(spiked > 50, "{n} neurons: {spiked} spikes");
+    }
+}
+
+#[test]
+fn divergence_in_the_tail_names_the_same_neuron() {
+    let mut spec = random_network(38, 10, 12);
+    for i in [37, 35] {
+        spec.neurons[i].i_tonic = 1.0;
+    }
+    let (_, _, d) = run(&spec, 10);
+    assert_eq!(d.map(|d| d.0), Some(35));
+    same(&spec, 10);
+}
