@@ -4,15 +4,16 @@
 //! the best values are written into a copy of the network file (`-o`), with a header
 //! comment recording the command, seed, evaluations and wall time.
 
+mod checkpoint;
+mod problem;
+
 use super::run::{body_config, launch_speed, prepare};
-use crate::sim::{
-    alternates, fictive_spikes, ClosedLoop, GaitMetrics, GaitReference, RunOptions, Summary,
-};
+use crate::sim::GaitReference;
 use crate::tune::cmaes::{default_population, Cmaes, CmaesState};
-use crate::tune::cost::{combine, Stages};
 use crate::tune::schedule::{assist_at, perturbed};
+use checkpoint::{Checkpoint, Expected, FORMAT};
+use problem::{jitter_offsets, terrain_list, Problem, WORST};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 use spinal_body::{BodyConfig, Terrain};
 use spinal_kernel::NeuronId;
 use std::path::{Path, PathBuf};
@@ -130,53 +131,6 @@ pub(crate) struct Args {
     quiet: bool,
 }
 
-/// What the checkpoint file holds: the search state and what it is a search of.
-#[derive(Debug, Serialize, Deserialize)]
-struct Checkpoint {
-    format: String,
-    network_hash: String,
-    tunables: Vec<String>,
-    terrains: Vec<String>,
-    /// `--survive` (empty in checkpoints written before it existed: none).
-    #[serde(default)]
-    survive: Vec<String>,
-    /// `--survive-duration` (absent in checkpoints written before it existed: `duration`).
-    #[serde(default)]
-    survive_duration: Option<f64>,
-    /// `--min-speed` (absent in checkpoints written before it existed: none).
-    #[serde(default)]
-    min_speed: Option<f64>,
-    /// `--launch-speeds` (empty: the body file's).
-    #[serde(default)]
-    launch_speeds: Vec<f64>,
-    /// `--perturb`.
-    #[serde(default)]
-    perturb: usize,
-    /// `--worst`.
-    #[serde(default)]
-    worst: bool,
-    /// `--jitter` and `--jitter-scale` (0: none).
-    #[serde(default)]
-    jitter: usize,
-    #[serde(default)]
-    jitter_scale: f64,
-    duration: f64,
-    /// Digest of the body the rollouts ran in (`--body` or the built-in one); empty in
-    /// checkpoints written before it was recorded, which resume in any body.
-    #[serde(default)]
-    body: String,
-    /// The curriculum's initial pitch assist and the generation it ends (0, 0: none).
-    #[serde(default)]
-    assist: f64,
-    #[serde(default)]
-    anneal: u64,
-    /// Wall time spent so far, s (over all sessions of this search).
-    wall_s: f64,
-    cmaes: CmaesState,
-}
-
-const FORMAT: &str = "spinal-tune-checkpoint/1";
-
 pub(crate) fn run(a: &Args) -> u8 {
     match run_inner(a) {
         Ok(()) => 0,
@@ -186,176 +140,6 @@ pub(crate) fn run(a: &Args) -> u8 {
         }
     }
 }
-
-/// Everything a rollout needs, shared by the workers.
-struct Problem<'a> {
-    checked: &'a spinal_net::CheckedNetwork,
-    lo: Vec<f64>,
-    hi: Vec<f64>,
-    /// The unit factor each value is written in ([`spinal_net::as_written`]).
-    factors: Vec<f64>,
-    /// Every condition's terrain, and whether it scores the time walked alone (`--survive`).
-    terrains: Vec<(Terrain, bool)>,
-    /// The body once per launch speed.
-    bodies: Vec<BodyConfig>,
-    duration: f64,
-    /// Rollout length of the `--survive` conditions.
-    survive_duration: f64,
-    /// `--min-speed` on the scored conditions.
-    min_speed: Option<f64>,
-    reference: Option<GaitReference>,
-    /// Neurons that must alternate with the afferents silent (`--alternate`).
-    alternate: Option<(NeuronId, NeuronId)>,
-    /// `--worst`: how the conditions' costs are combined.
-    worst: bool,
-    /// `--jitter`: offsets (in the unit cube) of the copies a candidate is scored as; the
-    /// first is zero.
-    offsets: Vec<Vec<f64>>,
-}
-
-/// Seconds of the network alone in which `--alternate` looks for the rhythm.
-const FICTIVE_S: f64 = 4.0;
-
-impl Problem<'_> {
-    /// The SI values of a candidate, as the tuned file will hold them: every candidate is
-    /// scored at values the output can write exactly, so the file reproduces the search.
-    fn si(&self, u: &[f64]) -> Vec<f64> {
-        u.iter()
-            .zip(self.lo.iter().zip(&self.hi).zip(&self.factors))
-            .map(|(x, ((&l, &h), &f))| {
-                let v = spinal_net::as_written(l + x.clamp(0.0, 1.0) * (h - l), f);
-                // A value rounded past a bound goes a hair inside it instead.
-                if v < l {
-                    spinal_net::as_written(l + 1e-9 * (h - l), f)
-                } else if v > h {
-                    spinal_net::as_written(h - 1e-9 * (h - l), f)
-                } else {
-                    v
-                }
-            })
-            .collect()
-    }
-
-    /// Cost of one compiled candidate on one terrain from one launch; a loop that cannot be
-    /// built or diverges gets the worst cost of every stage.
-    fn rollout(
-        &self,
-        ck: &spinal_net::CompiledKernel,
-        wiring: &crate::sim::Wiring,
-        body: &BodyConfig,
-        terrain: &Terrain,
-        survive_only: bool,
-        assist: f64,
-    ) -> f64 {
-        let Ok(mut lp) = ClosedLoop::new(&ck.spec, wiring.clone(), body, terrain) else {
-            return WORST.cost();
-        };
-        lp.set_pitch_assist(assist);
-        let duration = if survive_only {
-            self.survive_duration
-        } else {
-            self.duration
-        };
-        let opts = RunOptions::scoring(duration);
-        let Ok(out) = lp.run(&opts, &mut |_| {}) else {
-            return WORST.cost();
-        };
-        let (_, gait): (Summary, GaitMetrics) = Summary::new(
-            &out,
-            duration,
-            String::new(),
-            0,
-            None,
-            self.reference.as_ref().ok_or_else(String::new),
-        );
-        let stages = Stages::of(&out, &gait, duration);
-        if survive_only {
-            stages.time_walked_only().cost()
-        } else if let Some(floor) = self.min_speed {
-            stages
-                .with_speed_floor(crate::tune::cost::mean_speed(&out, duration), floor)
-                .cost()
-        } else {
-            stages.cost()
-        }
-    }
-
-    /// Mean cost of the candidate's `--jitter` copies ([`Problem::copy_cost`]).
-    fn cost(&self, u: &[f64], assist: f64, bodies: &[BodyConfig]) -> f64 {
-        let costs: Vec<f64> = self
-            .offsets
-            .iter()
-            .map(|d| {
-                let v: Vec<f64> = u.iter().zip(d).map(|(x, dx)| x + dx).collect();
-                self.copy_cost(&v, assist, bodies)
-            })
-            .collect();
-        costs.iter().sum::<f64>() / costs.len() as f64
-    }
-
-    /// Cost over the terrains and launches ([`combine`]). The candidate is compiled and
-    /// wired, and its fictive rhythm checked, once: none of it depends on the condition.
-    fn copy_cost(&self, u: &[f64], assist: f64, bodies: &[BodyConfig]) -> f64 {
-        let Ok(ck) = spinal_net::compile_with(self.checked, &self.si(u)) else {
-            return WORST.cost();
-        };
-        if let Some((a, b)) = self.alternate {
-            match fictive_spikes(&ck.spec, a, b, FICTIVE_S) {
-                Some((sa, sb)) if alternates(&sa, &sb) => {}
-                _ => return WORST.cost(),
-            }
-        }
-        let Ok(wiring) = crate::sim::Wiring::from_compiled(&ck) else {
-            return WORST.cost();
-        };
-        let costs: Vec<f64> = self
-            .terrains
-            .iter()
-            .flat_map(|(t, s)| bodies.iter().map(move |b| (t, *s, b)))
-            .map(|(t, s, b)| self.rollout(&ck, &wiring, b, t, s, assist))
-            .collect();
-        combine(&costs, self.worst)
-    }
-}
-
-/// The terrains of a comma-separated list, as given.
-fn terrain_list(list: &str) -> Vec<String> {
-    list.split(',')
-        .map(|s| s.trim().to_string())
-        .filter(|s| !s.is_empty())
-        .collect()
-}
-
-/// The offsets of `--jitter` copies in the unit cube: zero first (the candidate itself),
-/// then `n - 1` Gaussian ones of standard deviation `scale`, drawn once from `seed` so that
-/// the robust cost is a fixed function of the candidate.
-fn jitter_offsets(n: usize, scale: f64, dim: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = crate::tune::cmaes::Xoshiro::seeded(seed ^ 0x6A09_E667_F3BC_C908);
-    let mut offsets = vec![vec![0.0; dim]];
-    for _ in 1..n {
-        offsets.push((0..dim).map(|_| scale * rng.normal()).collect());
-    }
-    offsets
-}
-
-/// What `--jitter` and `--jitter-scale` mean for the cost: one copy or none is the
-/// candidate alone, at any scale (checkpoints from before `--jitter` hold 0 and 0).
-fn jitter_key(n: usize, scale: f64) -> (usize, f64) {
-    if n <= 1 {
-        (0, 0.0)
-    } else {
-        (n, scale)
-    }
-}
-
-/// The score of a candidate that cannot be built, breaks its rhythm or diverges.
-const WORST: Stages = Stages {
-    survival: 1.0,
-    distance: 1.0,
-    speed: 1.0,
-    shape: 1.0,
-    effort: 1.0,
-};
 
 fn run_inner(a: &Args) -> Result<(), String> {
     if !(a.duration.is_finite() && a.duration > 0.0 && a.duration <= 600.0) {
@@ -501,92 +285,24 @@ fn run_inner(a: &Args) -> Result<(), String> {
     let hash = p.canon.hash.clone();
 
     let (mut es, mut wall_before) = if a.resume {
-        let text = std::fs::read_to_string(&a.checkpoint)
-            .map_err(|e| format!("{}: {e}", a.checkpoint.display()))?;
-        let ck: Checkpoint = serde_json::from_str(&text)
-            .map_err(|e| format!("{}: not a tune checkpoint: {e}", a.checkpoint.display()))?;
-        if ck.format != FORMAT {
-            return Err(format!(
-                "{}: format `{}`, expected `{FORMAT}`",
-                a.checkpoint.display(),
-                ck.format
-            ));
-        }
-        if ck.network_hash != hash || ck.tunables != paths {
-            return Err(format!(
-                "{}: the checkpoint is of another network (hash or tunables differ)",
-                a.checkpoint.display()
-            ));
-        }
+        let ck = Checkpoint::read(&a.checkpoint)?;
         // Without --anneal a resumed search keeps its own schedule (its default was half
         // of the --generations it started with).
         if a.anneal.is_none() && a.assist > 0.0 {
             anneal = ck.anneal;
         }
-        if ck.assist != a.assist || ck.anneal != anneal {
-            return Err(format!(
-                "{}: the checkpoint's curriculum is --assist {} --anneal {}; resume with the same",
-                a.checkpoint.display(),
-                ck.assist,
-                ck.anneal
-            ));
-        }
-        if jitter_key(ck.jitter, ck.jitter_scale) != jitter_key(a.jitter, a.jitter_scale) {
-            return Err(format!(
-                "{}: the checkpoint scored --jitter {} --jitter-scale {}; resume with the same",
-                a.checkpoint.display(),
-                ck.jitter,
-                ck.jitter_scale
-            ));
-        }
-        if ck.worst != a.worst {
-            return Err(format!(
-                "{}: the checkpoint {} the worst condition; resume {} --worst",
-                a.checkpoint.display(),
-                if ck.worst { "scored" } else { "did not score" },
-                if ck.worst { "with" } else { "without" }
-            ));
-        }
-        if ck.launch_speeds != a.launch_speeds || ck.perturb != a.perturb {
-            return Err(format!(
-                "{}: the checkpoint scored from launch speeds {:?}, perturbed {} times; resume with the same --launch-speeds and --perturb",
-                a.checkpoint.display(),
-                ck.launch_speeds,
-                ck.perturb
-            ));
-        }
-        if ck.terrains != terrain_names || ck.duration != a.duration {
-            return Err(format!(
-                "{}: the checkpoint scored on {} for {} s; resume with the same --terrains and --duration",
-                a.checkpoint.display(),
-                ck.terrains.join(","),
-                ck.duration
-            ));
-        }
-        if ck.survive != survive_names
-            || ck.survive_duration.unwrap_or(ck.duration) != survive_duration
-        {
-            return Err(format!(
-                "{}: the checkpoint scored the time walked alone on `{}` for {} s; resume with the same --survive and --survive-duration",
-                a.checkpoint.display(),
-                ck.survive.join(","),
-                ck.survive_duration.unwrap_or(ck.duration)
-            ));
-        }
-        if ck.min_speed != a.min_speed {
-            return Err(format!(
-                "{}: the checkpoint's speed floor was {}; resume with the same --min-speed",
-                a.checkpoint.display(),
-                ck.min_speed
-                    .map_or_else(|| "none".to_string(), |v| format!("{v} m/s"))
-            ));
-        }
-        if !ck.body.is_empty() && ck.body != body_id {
-            return Err(format!(
-                "{}: the checkpoint's rollouts ran in another body; resume with the same --body, --fall-pitch and --fall-height",
-                a.checkpoint.display()
-            ));
-        }
+        ck.check_resumable(
+            a,
+            &Expected {
+                hash: &hash,
+                tunables: &paths,
+                terrains: &terrain_names,
+                survive: &survive_names,
+                survive_duration,
+                body: &body_id,
+                anneal,
+            },
+        )?;
         // The copies' offsets come from the search's own seed, whatever --seed says now.
         problem.offsets = jitter_offsets(a.jitter, a.jitter_scale, tun.len(), ck.cmaes.seed);
         (
@@ -881,29 +597,4 @@ fn write_tuned(
     let mut text = header;
     text.push_str(&texts[0]);
     crate::cli::write_atomic(out, text.as_bytes())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn jitter_offsets_start_at_the_candidate_and_are_fixed_by_the_seed() {
-        let o = jitter_offsets(5, 0.01, 200, 3);
-        assert_eq!(o.len(), 5);
-        assert!(o[0].iter().all(|&d| d == 0.0));
-        assert_eq!(o, jitter_offsets(5, 0.01, 200, 3));
-        assert_ne!(o, jitter_offsets(5, 0.01, 200, 4));
-        let rest: Vec<f64> = o[1..].iter().flatten().copied().collect();
-        let sd = (rest.iter().map(|d| d * d).sum::<f64>() / rest.len() as f64).sqrt();
-        assert!((0.008..0.012).contains(&sd), "{sd}");
-        assert_eq!(jitter_offsets(0, 0.01, 3, 1), vec![vec![0.0; 3]]);
-    }
-
-    #[test]
-    fn no_jitter_is_the_same_search_at_any_scale() {
-        assert_eq!(jitter_key(0, 0.0), jitter_key(1, 0.001));
-        assert_ne!(jitter_key(4, 0.001), jitter_key(4, 0.002));
-        assert_ne!(jitter_key(4, 0.001), jitter_key(3, 0.001));
-    }
 }
