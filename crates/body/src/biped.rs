@@ -92,7 +92,9 @@ pub struct Biped {
     hooks: GroundHooks,
     /// Every hinge and its limits in rapier's sense, for [`Biped::gate_limits`].
     hinges: Vec<(MultibodyJointHandle, [Real; 2])>,
-    /// Off only in the test that compares gated and ungated limits.
+    /// Whether [`Biped::gate_limits`] may leave limits out: only with one solver substep.
+    /// With more, rapier updates a limit from the coordinate of every substep, which a test
+    /// before the step cannot see. (Also off in the test that compares the two.)
     gate: bool,
 }
 
@@ -524,7 +526,7 @@ impl Biped {
             assist_kp: 0.0,
             hooks,
             hinges,
-            gate: true,
+            gate: cfg.sim.solver_substeps == 1,
         };
         biped.measure_muscles();
         biped.read_sensors();
@@ -1062,5 +1064,9 @@ mod tests {
             // The comparison means something only if some limit acted.
             assert!(engaged > 0, "no hinge reached a limit (drive {drive})");
         }
+        // With substeps, rapier updates the limits within the step: they stay on.
+        let mut cfg = BodyConfig::default();
+        cfg.sim.solver_substeps = 2;
+        assert!(!Biped::new(&cfg, &Terrain::flat()).unwrap().gate);
     }
 }
