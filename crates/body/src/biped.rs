@@ -487,6 +487,36 @@ impl Biped {
             });
         }
 
+        // An obstacle the launch pose stands in would be pushed out of the feet by the
+        // contact solver in the first step: a start no one asked for.
+        for o in &terrain.obstacles {
+            let c = terrain.obstacle_corners(o);
+            let (x0, x1) = (
+                c.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min),
+                c.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max),
+            );
+            let top = c.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
+            let reach = robot_colliders
+                .iter()
+                .filter_map(|&h| collider_aabb(&bodies, &colliders, h))
+                .filter(|b| f64::from(b.mins.y) < top)
+                .map(|b| f64::from(b.maxs.x))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let behind = robot_colliders
+                .iter()
+                .filter_map(|&h| collider_aabb(&bodies, &colliders, h))
+                .any(|b| {
+                    f64::from(b.mins.y) < top
+                        && f64::from(b.maxs.x) > x0
+                        && f64::from(b.mins.x) < x1
+                });
+            if behind {
+                return Err(BodyError::Terrain(format!(
+                    "the obstacle at {} m is under the robot at launch (its feet reach {reach:.2} m); put it further ahead",
+                    o.distance
+                )));
+            }
+        }
         let hip_height = bodies[pelvis].translation().y as f64;
         let mut biped = Biped {
             dt: cfg.sim.dt,
@@ -1028,6 +1058,19 @@ mod tests {
             }
         }
         out
+    }
+
+    #[test]
+    fn an_obstacle_under_the_launch_pose_is_refused() {
+        let cfg = BodyConfig::default();
+        let under: Terrain = "obstacle:0.2:0.05".parse().unwrap();
+        let e = Biped::new(&cfg, &under).err().expect("refused").to_string();
+        assert!(
+            e.contains("the obstacle at 0.2 m is under the robot at launch"),
+            "{e}"
+        );
+        let ahead: Terrain = "obstacle:0.6:0.05".parse().unwrap();
+        assert!(Biped::new(&cfg, &ahead).is_ok());
     }
 
     #[test]

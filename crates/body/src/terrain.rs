@@ -22,6 +22,25 @@ pub const DEFAULT_SLOPE_START: f64 = 1.0;
 pub const OBSTACLE_LENGTH: f64 = 0.10;
 /// Steepest slope accepted, degrees.
 pub const MAX_SLOPE_DEG: f64 = 30.0;
+/// Farthest an obstacle or a slope's start may be, m: the physics is in single precision,
+/// whose steps at 10 km are a millimetre.
+pub(crate) const MAX_DISTANCE: f64 = 10_000.0;
+/// Lowest obstacle, m.
+pub(crate) const MIN_OBSTACLE_HEIGHT: f64 = 0.001;
+
+/// A number as a person would write it: `1e300`, not three hundred digits.
+struct Num(f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let a = self.0.abs();
+        if a != 0.0 && a.is_finite() && !(1e-4..1e6).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
+}
 
 /// A box on the ground.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,26 +131,26 @@ impl Terrain {
         if !self.slope_deg.is_finite() || self.slope_deg.abs() > MAX_SLOPE_DEG {
             return Err(BodyError::Terrain(format!(
                 "slope {} degrees is out of range (at most {MAX_SLOPE_DEG} either way)",
-                self.slope_deg
+                Num(self.slope_deg)
             )));
         }
-        if !self.slope_start.is_finite() || self.slope_start < 0.0 {
+        if !(0.0..=MAX_DISTANCE).contains(&self.slope_start) {
             return Err(BodyError::Terrain(format!(
-                "slope start {} m must be zero or positive",
-                self.slope_start
+                "slope start {} m must be in 0..{MAX_DISTANCE} m",
+                Num(self.slope_start)
             )));
         }
         for o in &self.obstacles {
-            if !o.distance.is_finite() || o.distance <= 0.0 {
+            if !(o.distance > 0.0 && o.distance <= MAX_DISTANCE) {
                 return Err(BodyError::Terrain(format!(
-                    "obstacle distance {} m must be positive",
-                    o.distance
+                    "obstacle distance {} m must be positive, at most {MAX_DISTANCE} m",
+                    Num(o.distance)
                 )));
             }
-            if !o.height.is_finite() || o.height <= 0.0 || o.height > 0.5 {
+            if !(MIN_OBSTACLE_HEIGHT..=0.5).contains(&o.height) {
                 return Err(BodyError::Terrain(format!(
-                    "obstacle height {} m must be in (0, 0.5]",
-                    o.height
+                    "obstacle height {} m must be in {MIN_OBSTACLE_HEIGHT}..0.5 m",
+                    Num(o.height)
                 )));
             }
         }
@@ -209,10 +228,14 @@ impl fmt::Display for Terrain {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut parts = Vec::new();
         if self.slope_deg != 0.0 {
-            parts.push(format!("slope:{}:{}", self.slope_deg, self.slope_start));
+            parts.push(format!(
+                "slope:{}:{}",
+                Num(self.slope_deg),
+                Num(self.slope_start)
+            ));
         }
         for o in &self.obstacles {
-            parts.push(format!("obstacle:{}:{}", o.distance, o.height));
+            parts.push(format!("obstacle:{}:{}", Num(o.distance), Num(o.height)));
         }
         if parts.is_empty() {
             parts.push("flat".to_string());
@@ -250,7 +273,9 @@ mod tests {
                 height: 0.03
             }]
         );
-        for t in [Terrain::flat(), o, s, c] {
+        let tiny: Terrain = "slope:0.00001:9000".parse().unwrap();
+        assert_eq!(tiny.to_string(), "slope:1e-5:9000");
+        for t in [Terrain::flat(), o, s, c, tiny] {
             assert_eq!(t.to_string().parse::<Terrain>().unwrap(), t);
         }
     }
@@ -263,6 +288,18 @@ mod tests {
             ("slope:steep", "angle `steep` is not a number"),
             ("slope:80", "out of range"),
             ("obstacle:-1", "must be positive"),
+            (
+                "obstacle:inf",
+                "obstacle distance inf m must be positive, at most 10000 m",
+            ),
+            ("obstacle:1e30", "obstacle distance 1e30 m"),
+            (
+                "obstacle:2:1e-300",
+                "obstacle height 1e-300 m must be in 0.001..0.5 m",
+            ),
+            ("slope:1e308", "slope 1e308 degrees is out of range"),
+            ("slope:5:1e300", "slope start 1e300 m must be in 0..10000 m"),
+            ("slope:nan", "slope NaN degrees"),
             ("obstacle:1:2:3", "unknown terrain"),
             ("slope:5+slope:3", "only one slope"),
             ("", "empty terrain"),
