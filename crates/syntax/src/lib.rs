@@ -5,7 +5,7 @@
 //! |---|---|---|
 //! | text → tree | [`parse`] | [`ast::Ast`] with a [`source::Span`] on every node |
 //! | file + includes → trees | [`load`] | [`LoadedProgram`] |
-//! | tree → text | [`print`] | canonical `.snn` text |
+//! | tree → text | [`print()`] | canonical `.snn` text |
 //! | diagnostics → text | [`diag::render`] | `FILE:LINE:COL: error[E0xx]: message` + excerpt |
 
 pub mod ast;
