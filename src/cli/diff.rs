@@ -49,6 +49,6 @@ pub(crate) fn run(args: &Args) -> u8 {
     if diff.is_empty() {
         return 0;
     }
-    print!("{diff}");
-    1
+    // Exit 1 says the networks differ; a failed write says so too.
+    super::output::print_stdout(&diff.to_string()).max(1)
 }

@@ -38,9 +38,22 @@ pub(crate) fn emit(path: Option<&Path>, text: &str) -> u8 {
                 1
             }
         },
-        None => {
-            print!("{text}");
-            0
+        None => print_stdout(text),
+    }
+}
+
+/// Writes `text` to stdout; returns the exit code. A reader that stops early (`spinal diff A
+/// B | head`) closes the pipe: what it did not read is not wanted, so that ends quietly with
+/// 0 instead of the panic of `print!`.
+pub(crate) fn print_stdout(text: &str) -> u8 {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => 0,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => 0,
+        Err(e) => {
+            eprintln!("error: cannot write to stdout: {e}");
+            1
         }
     }
 }
