@@ -237,6 +237,34 @@ fn diff_exit_codes() {
 }
 
 #[test]
+fn a_reader_that_stops_early_is_not_a_crash() {
+    // `spinal diff A B | head`: the pipe is closed before spinal writes (its read end is
+    // dropped at once, while spinal still compiles both networks).
+    for args in [
+        &["diff", "networks/biped.snn", "networks/biped_sturdy.snn"][..],
+        &["compile", "networks/biped.snn"][..],
+    ] {
+        let child = Command::new(env!("CARGO_BIN_EXE_spinal"))
+            .args(args)
+            .current_dir(root())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("the spinal binary runs");
+        let mut child = child;
+        drop(child.stdout.take());
+        let out = child.wait_with_output().expect("waits");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(
+            matches!(out.status.code(), Some(0 | 1)),
+            "{args:?}: {:?}",
+            out.status
+        );
+    }
+}
+
+#[test]
 fn graph_dot() {
     let out = spinal(&["graph", "networks/half_center.snn"]);
     assert_eq!(code(&out), 0, "{}", stderr(&out));

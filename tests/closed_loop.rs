@@ -18,11 +18,15 @@ fn root() -> PathBuf {
 }
 
 fn biped_network() -> spinal_net::CompiledKernel {
-    let front = spinal::Front::load(&root().join("networks/biped.snn"));
+    network("networks/biped.snn")
+}
+
+fn network(path: &str) -> spinal_net::CompiledKernel {
+    let front = spinal::Front::load(&root().join(path));
     let checked = front
         .checked
         .as_ref()
-        .unwrap_or_else(|| panic!("biped.snn must check: {:?}", front.diagnostics));
+        .unwrap_or_else(|| panic!("{path} must check: {:?}", front.diagnostics));
     spinal_net::compile(checked)
 }
 
@@ -279,6 +283,29 @@ fn biped_walks_up_and_down_the_5_degree_slope_for_20_s() {
         assert!(!out.fell, "{t}: fell after {} s", out.walked_s);
         let speed = (out.x_end - out.x_start) / out.walked_s;
         assert!(speed >= MIN_WALKING_SPEED, "{t}: mean speed {speed} m/s");
+    }
+}
+
+/// The sturdier values of networks/biped_sturdy.snn walk what biped.snn falls in: 120 s of
+/// flat ground (biped.snn falls at 33 s), and the obstacle, both 5° slopes and 3° uphill, at
+/// a flat-ground speed a little under the target.
+#[test]
+fn the_sturdy_values_walk_two_minutes_and_every_terrain() {
+    let ck = network("networks/biped_sturdy.snn");
+    let out = run(&ck, Lesion::default(), 120.0, Vec::new());
+    assert!(!out.fell, "flat: fell after {} s", out.walked_s);
+    let speed = (out.x_end - out.x_start) / out.walked_s;
+    assert!((1.0..1.1).contains(&speed), "flat: mean speed {speed} m/s");
+    assert_steps_alternate(&out);
+    for (t, duration) in [
+        ("obstacle", 30.0),
+        ("slope:5", 20.0),
+        ("slope:-5", 20.0),
+        ("slope:3", 20.0),
+    ] {
+        let terrain: Terrain = t.parse().unwrap();
+        let out = run_on(&ck, &terrain, Lesion::default(), duration, Vec::new());
+        assert!(!out.fell, "{t}: fell after {} s", out.walked_s);
     }
 }
 
