@@ -236,6 +236,29 @@ fn diff_exit_codes() {
     );
 }
 
+/// A new output is readable by others, as a file made by `>` is; a rewritten one keeps the
+/// permissions it had (the temporary file it is renamed from is owner-only).
+#[cfg(unix)]
+#[test]
+fn outputs_have_the_permissions_of_an_ordinary_file() {
+    use std::os::unix::fs::PermissionsExt as _;
+    let dir = tmp();
+    let mode = |p: &Path| std::fs::metadata(p).expect("written").permissions().mode() & 0o777;
+    let out = dir.path().join("hc.txt");
+    let o = out.display().to_string();
+    assert_eq!(
+        code(&spinal(&["compile", "networks/half_center.snn", "-o", &o])),
+        0
+    );
+    assert_eq!(mode(&out), 0o644);
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o640)).expect("chmod");
+    assert_eq!(
+        code(&spinal(&["compile", "networks/reflex_arc.snn", "-o", &o])),
+        0
+    );
+    assert_eq!(mode(&out), 0o640);
+}
+
 #[test]
 fn a_reader_that_stops_early_is_not_a_crash() {
     // `spinal diff A B | head`: the pipe is closed before spinal writes (its read end is

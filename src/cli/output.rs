@@ -15,7 +15,11 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
     };
     std::fs::create_dir_all(dir)
         .map_err(|e| format!("{}: cannot create directory: {e}", dir.display()))?;
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)
+    let mut builder = tempfile::Builder::new();
+    #[cfg(unix)]
+    builder.permissions(output_permissions(path));
+    let mut tmp = builder
+        .tempfile_in(dir)
         .map_err(|e| format!("{}: cannot create a temporary file: {e}", dir.display()))?;
     tmp.write_all(bytes)
         .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
@@ -25,6 +29,19 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
     tmp.persist(path)
         .map_err(|e| format!("{}: cannot write: {}", path.display(), e.error))?;
     Ok(())
+}
+
+/// The permissions of what replaces `path`: those of the file it replaces (`spinal fmt`
+/// must not make a shared source file private), else read-write for the owner and readable
+/// by everyone, as a file made by `>` with the usual umask (a temporary file alone would be
+/// owner-only).
+#[cfg(unix)]
+fn output_permissions(path: &Path) -> std::fs::Permissions {
+    use std::os::unix::fs::PermissionsExt as _;
+    std::fs::metadata(path).map_or_else(
+        |_| std::fs::Permissions::from_mode(0o644),
+        |m| m.permissions(),
+    )
 }
 
 /// Writes `text` to `path` atomically, or to stdout when there is no path; returns the exit
