@@ -502,7 +502,7 @@ impl Biped {
                 .filter(|b| f64::from(b.mins.y) < top)
                 .map(|b| f64::from(b.maxs.x))
                 .fold(f64::NEG_INFINITY, f64::max);
-            let behind = robot_colliders
+            let overlaps = robot_colliders
                 .iter()
                 .filter_map(|&h| collider_aabb(&bodies, &colliders, h))
                 .any(|b| {
@@ -510,7 +510,7 @@ impl Biped {
                         && f64::from(b.maxs.x) > x0
                         && f64::from(b.mins.x) < x1
                 });
-            if behind {
+            if overlaps {
                 return Err(BodyError::Terrain(format!(
                     "the obstacle at {} m is under the robot at launch (its feet reach {reach:.2} m); put it further ahead",
                     o.distance
@@ -605,7 +605,7 @@ impl Biped {
     /// matrix, every step, yet lets it push only while the joint coordinate it reads at the
     /// start of the step lies outside the limits (its impulse bounds are `[0, 0]` inside).
     /// Inside, the constraint applies a zero impulse and changes nothing; leaving it out
-    /// gives the same motion without its cost (a sixth of the body's time).
+    /// gives the same motion without its cost (about a tenth of the body's time).
     fn gate_limits(&mut self) {
         if !self.gate {
             return;
