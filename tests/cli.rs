@@ -257,6 +257,15 @@ fn outputs_have_the_permissions_of_an_ordinary_file() {
         0
     );
     assert_eq!(mode(&out), 0o640);
+    // A folder that is a file is named as such.
+    let inside = out.join("x.txt").display().to_string();
+    let r = spinal(&["compile", "networks/reflex_arc.snn", "-o", &inside]);
+    assert_eq!(code(&r), 1);
+    assert!(
+        stderr(&r).contains("is a file, not a folder"),
+        "{}",
+        stderr(&r)
+    );
 }
 
 #[test]

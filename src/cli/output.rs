@@ -13,6 +13,9 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
+    if dir.is_file() {
+        return Err(format!("{}: is a file, not a folder", dir.display()));
+    }
     std::fs::create_dir_all(dir)
         .map_err(|e| format!("{}: cannot create directory: {e}", dir.display()))?;
     let mut builder = tempfile::Builder::new();
