@@ -489,28 +489,27 @@ impl Biped {
 
         // An obstacle the launch pose stands in would be pushed out of the feet by the
         // contact solver in the first step: a start no one asked for.
+        let launch_boxes: Vec<Aabb> = robot_colliders
+            .iter()
+            .filter_map(|&h| collider_aabb(&bodies, &colliders, h))
+            .collect();
         for o in &terrain.obstacles {
             let c = terrain.obstacle_corners(o);
-            let (x0, x1) = (
-                c.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min),
-                c.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max),
-            );
+            let x0 = c.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
+            let x1 = c.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
             let top = c.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
-            let reach = robot_colliders
+            let low: Vec<&Aabb> = launch_boxes
                 .iter()
-                .filter_map(|&h| collider_aabb(&bodies, &colliders, h))
                 .filter(|b| f64::from(b.mins.y) < top)
-                .map(|b| f64::from(b.maxs.x))
-                .fold(f64::NEG_INFINITY, f64::max);
-            let overlaps = robot_colliders
+                .collect();
+            if low
                 .iter()
-                .filter_map(|&h| collider_aabb(&bodies, &colliders, h))
-                .any(|b| {
-                    f64::from(b.mins.y) < top
-                        && f64::from(b.maxs.x) > x0
-                        && f64::from(b.mins.x) < x1
-                });
-            if overlaps {
+                .any(|b| f64::from(b.maxs.x) > x0 && f64::from(b.mins.x) < x1)
+            {
+                let reach = low
+                    .iter()
+                    .map(|b| f64::from(b.maxs.x))
+                    .fold(f64::NEG_INFINITY, f64::max);
                 return Err(BodyError::Terrain(format!(
                     "the obstacle at {} m is under the robot at launch (its feet reach {reach:.2} m); put it further ahead",
                     o.distance

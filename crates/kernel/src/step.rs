@@ -389,14 +389,12 @@ fn tail<const LEAK_ONLY: bool, const UNIFORM: bool, const SHARED: bool>(
         5 => block::<5, LEAK_ONLY, UNIFORM, SHARED>(s, base),
         6 => block::<6, LEAK_ONLY, UNIFORM, SHARED>(s, base),
         7 => block::<7, LEAK_ONLY, UNIFORM, SHARED>(s, base),
-        // Only if BLOCK grows past 8.
-        _ => {
-            for i in base..base + len {
-                block::<1, LEAK_ONLY, UNIFORM, SHARED>(s, i);
-            }
-        }
+        _ => unreachable!("a tail is shorter than BLOCK"),
     }
 }
+
+// `tail` has one arm for each length below BLOCK.
+const _: () = assert!(BLOCK == 8);
 
 /// The plain pass where only the leak conducts, every neuron has the same parameters, and
 /// one current class reaches every block (`Kernel::one_current`): [`block`] with its class
