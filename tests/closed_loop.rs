@@ -534,3 +534,45 @@ fn run_robustness_reports_seeded_jittered_copies() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--robustness-scale"));
     assert!(!bad.path().join("summary.json").exists());
 }
+
+/// Fig. 3a shows eight frames of the last whole gait cycle labelled by their point in it, and
+/// under them (when the human reference is present) a human at the same points; a run too
+/// short for a whole cycle gets frames spread over it.
+#[test]
+fn fig3a_compares_the_model_and_a_human_at_the_same_points_of_the_cycle() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = run_biped_cli(dir.path(), &["--duration", "8"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(dir.path().join("fig3a.svg")).expect("fig3a.svg");
+    assert!(svg.contains("model: its last whole gait cycle"));
+    let pct = [
+        "0.0 %", "12.5 %", "25.0 %", "37.5 %", "50.0 %", "62.5 %", "75.0 %", "87.5 %",
+    ];
+    for p in pct {
+        assert!(svg.contains(&format!(">{p} (")), "no model frame at {p}");
+    }
+    if GaitReference::locate(None).is_some() {
+        assert!(svg.contains("human: the reference"));
+        for p in pct {
+            assert!(
+                svg.contains(&format!(">{p}</text>")),
+                "no human frame at {p}"
+            );
+        }
+    } else {
+        eprintln!("skipped the human row: ../shared/gait-reference not found");
+    }
+
+    let short = tempfile::tempdir().unwrap();
+    let code = run_biped_cli(short.path(), &["--duration", "0.5"])
+        .status
+        .code();
+    assert_eq!(code, Some(0));
+    let svg = std::fs::read_to_string(short.path().join("fig3a.svg")).expect("fig3a.svg");
+    assert!(svg.contains("no whole gait cycle") && !svg.contains("human:"));
+}

@@ -3,12 +3,14 @@
 //! Exit 0 when the biped walked the whole duration, 3 when it fell, 1 on any error.
 
 use crate::report::{
-    entrainment_svg, parse_gait_reference, write_run_report, EntrainmentRun, GaitCycle, LegAngles,
-    Line, PotentialPanel, RunData, VoltageRow,
+    cycle_frames, entrainment_svg, parse_gait_reference, write_run_report, EntrainmentRun,
+    GaitCycle, LegAngles, Line, PotentialPanel, RunData, VoltageRow,
 };
 use crate::sim::{alternates, ClosedLoop, GaitReference, Lesion, RunOptions, Summary, Wiring};
 use crate::Front;
-use spinal_body::{BodyConfig, SensorId, Side, Terrain};
+use spinal_body::{
+    frame_strips_svg, posture, BodyConfig, FrameStrip, Pose, SensorId, Side, Terrain,
+};
 use spinal_kernel::NeuronId;
 use std::path::{Path, PathBuf};
 
@@ -273,7 +275,7 @@ fn run_inner(a: &Args) -> Result<u8, String> {
         .ok()
         .and_then(|r| std::fs::read_to_string(&r.path).ok())
         .and_then(|t| parse_gait_reference(&t).ok());
-    write_report(a, &out, &summary, &terrain, report_ref.as_ref())?;
+    write_report(a, &out, &summary, (&body, &terrain), report_ref.as_ref())?;
     if a.entrainment {
         entrainment(a, &p, &body, &terrain, duration)?;
     }
@@ -313,7 +315,7 @@ fn write_report(
     a: &Args,
     out: &crate::sim::Outcome,
     summary: &Summary,
-    terrain: &Terrain,
+    (body, terrain): (&BodyConfig, &Terrain),
     reference: Option<&GaitCycle>,
 ) -> Result<(), String> {
     let tr = &out.trace;
@@ -353,8 +355,7 @@ fn write_report(
         })
         .filter(|p| !p.rows.is_empty())
         .collect();
-    let stick =
-        (!tr.poses.is_empty()).then(|| spinal_body::stick_figure_svg(&frames(&tr.poses), terrain));
+    let stick = fig3a(&tr.poses, out.heel_strikes()[1], body, terrain, reference);
     let anim = (!tr.poses.is_empty()).then(|| spinal_body::animation_svg(&tr.poses, terrain));
     let title = format!("{} on {}", a.file.display(), terrain);
     let data = RunData {
@@ -492,7 +493,69 @@ fn entrainment(
 }
 
 /// About eight evenly spaced poses for the stick-frame strip.
-fn frames(poses: &[spinal_body::Pose]) -> Vec<spinal_body::Pose> {
-    let step = (poses.len() / 8).max(1);
-    poses.iter().step_by(step).copied().collect()
+/// Frames in a row of Fig. 3a.
+const FIG3A_FRAMES: usize = 8;
+
+/// Fig. 3a: the model at eight points of its last whole gait cycle (the right leg's, from
+/// heel strike), and under it the human reference's mean angles at the same points drawn on
+/// the model's segments, as the paper compares them; a run with no whole cycle gets eight
+/// frames spread over it.
+fn fig3a(
+    poses: &[Pose],
+    right_strikes: &[f64],
+    body: &BodyConfig,
+    terrain: &Terrain,
+    reference: Option<&GaitCycle>,
+) -> Option<String> {
+    if poses.is_empty() {
+        return None;
+    }
+    let Some(model) = cycle_frames(poses, right_strikes, FIG3A_FRAMES) else {
+        let step = poses.len().div_ceil(FIG3A_FRAMES).max(1);
+        let spread: Vec<Pose> = poses.iter().step_by(step).copied().collect();
+        return Some(frame_strips_svg(&[FrameStrip {
+            title: "the run (no whole gait cycle)",
+            poses: &spread,
+            labels: &[],
+            terrain,
+        }]));
+    };
+    let pct: Vec<f64> = (0..FIG3A_FRAMES)
+        .map(|k| 100.0 * k as f64 / FIG3A_FRAMES as f64)
+        .collect();
+    let labels: Vec<String> = pct
+        .iter()
+        .zip(&model)
+        .map(|(p, m)| format!("{p:.1} % ({:.2} s)", m.time))
+        .collect();
+    let leg = |[hip_deg, knee_deg, ankle_deg]: [f64; 3]| spinal_body::LegAngles {
+        hip_deg,
+        knee_deg,
+        ankle_deg,
+        toe_deg: 0.0,
+    };
+    // The reference is one leg's cycle: the right leg at p, the left half a cycle on.
+    let human: Option<Vec<Pose>> = reference.and_then(|r| {
+        pct.iter()
+            .map(|&p| posture(body, leg(r.mean_at(p + 50.0)), leg(r.mean_at(p))))
+            .collect::<Result<_, _>>()
+            .ok()
+    });
+    let human_labels: Vec<String> = pct.iter().map(|p| format!("{p:.1} %")).collect();
+    let flat = Terrain::flat();
+    let mut strips = vec![FrameStrip {
+        title: "model: its last whole gait cycle, from the right (red) heel strike",
+        poses: &model,
+        labels: &labels,
+        terrain,
+    }];
+    if let Some(h) = &human {
+        strips.push(FrameStrip {
+            title: "human: the reference's mean angles at the same points, on the model's segments",
+            poses: h,
+            labels: &human_labels,
+            terrain: &flat,
+        });
+    }
+    Some(frame_strips_svg(&strips))
 }

@@ -35,6 +35,37 @@ pub struct GaitCycle {
     pub vgrf: Option<Band>,
 }
 
+impl GaitCycle {
+    /// The mean hip, knee and ankle angles (°) at `pct` % of the cycle, linearly interpolated;
+    /// `pct` is taken modulo 100 (the cycle repeats), and held at the table's first or last
+    /// row outside its range.
+    #[must_use]
+    pub fn mean_at(&self, pct: f64) -> [f64; 3] {
+        let x = pct.rem_euclid(100.0);
+        let p = &self.pct;
+        let at = |y: &[f64]| -> f64 {
+            let n = p.len().min(y.len());
+            if n == 0 {
+                return 0.0;
+            }
+            let j = p[..n].partition_point(|&q| q <= x);
+            if j == 0 {
+                return y[0];
+            }
+            if j >= n {
+                return y[n - 1];
+            }
+            let f = (x - p[j - 1]) / (p[j] - p[j - 1]);
+            y[j - 1] + f * (y[j] - y[j - 1])
+        };
+        [
+            at(&self.hip.mean),
+            at(&self.knee.mean),
+            at(&self.ankle.mean),
+        ]
+    }
+}
+
 /// Reads a normative gait table: a CSV with a header row naming `gait_cycle_pct` and, for
 /// each of `hip_flexion_deg`, `knee_flexion_deg`, `ankle_dorsiflexion_deg` (and optionally
 /// `vgrf_bw`), the columns `<name>_min`, `<name>_mean`, `<name>_max`. Other columns are

@@ -101,7 +101,7 @@ pub fn write_run_report(dir: &Path, run: &RunData<'_>, summary: &Value) -> Resul
     let mut figures = Vec::new();
     if let Some(s) = run.stick_frames_svg {
         figures.push(Figure {
-            caption: "Fig. 3a: frames of the walk",
+            caption: "Fig. 3a: the model and a human at the same points of the gait cycle",
             svg: s,
         });
     }
@@ -200,42 +200,35 @@ pub fn load_gait_reference() -> Result<Option<GaitCycle>, String> {
 }
 
 /// Poses for Fig. 3a: `n` frames evenly spread over the last whole gait cycle of `strikes`
-/// (heel-strike times, s), from one heel strike to just before the next, so each frame sits
-/// at `100 k / n` % of the cycle; when there is no whole cycle, `n` frames evenly spread over
-/// the run. `poses` must be in time order.
+/// (heel-strike times, s), from one heel strike to just before the next, so that frame `k`
+/// sits at `100 k / n` % of the cycle; `None` when the poses hold no whole cycle. `poses` must
+/// be in time order; each frame is the pose nearest its time.
 #[must_use]
 pub fn cycle_frames(
     poses: &[spinal_body::Pose],
     strikes: &[f64],
     n: usize,
-) -> Vec<spinal_body::Pose> {
-    if poses.is_empty() || n == 0 {
-        return Vec::new();
-    }
-    let (first, last) = (poses[0].time, poses[poses.len() - 1].time);
+) -> Option<Vec<spinal_body::Pose>> {
+    let (first, last) = (poses.first()?.time, poses.last()?.time);
     let whole: Vec<f64> = strikes
         .iter()
         .copied()
         .filter(|s| *s >= first && *s <= last)
         .collect();
+    let [.., a, b] = whole[..] else {
+        return None;
+    };
     let at = |t: f64| -> spinal_body::Pose {
         let j = poses.partition_point(|p| p.time < t).min(poses.len() - 1);
-        // The nearer of the two neighbours.
         if j > 0 && (t - poses[j - 1].time) < (poses[j].time - t) {
             poses[j - 1]
         } else {
             poses[j]
         }
     };
-    match whole.len() {
-        0 | 1 => (0..n)
-            .map(|k| at(first + (last - first) * k as f64 / (n.max(2) - 1) as f64))
+    Some(
+        (0..n)
+            .map(|k| at(a + (b - a) * k as f64 / n as f64))
             .collect(),
-        m => {
-            let (a, b) = (whole[m - 2], whole[m - 1]);
-            (0..n)
-                .map(|k| at(a + (b - a) * k as f64 / n as f64))
-                .collect()
-        }
-    }
+    )
 }

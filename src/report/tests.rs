@@ -538,3 +538,50 @@ fn entrainment_stacks_both_runs_and_labels_every_row() {
         );
     }
 }
+
+#[test]
+fn the_reference_mean_is_interpolated_and_wraps_around_the_cycle() {
+    let r = synthetic_reference();
+    let exact = |p: f64| 10.0 + 20.0 * (p / 100.0 * std::f64::consts::TAU).cos();
+    // On a row, the row's value; between rows, within the interpolation error of a cosine.
+    assert_eq!(r.mean_at(25.0)[0], r.hip.mean[25]);
+    assert!((r.mean_at(12.5)[0] - exact(12.5)).abs() < 0.01);
+    // Half a cycle on from 75 % is 25 %, and -25 % is 75 %.
+    assert_eq!(r.mean_at(125.0), r.mean_at(25.0));
+    assert_eq!(r.mean_at(-25.0), r.mean_at(75.0));
+    let [hip, knee, ankle] = r.mean_at(50.0);
+    assert_eq!(
+        [hip, knee, ankle],
+        [r.hip.mean[50], r.knee.mean[50], r.ankle.mean[50]]
+    );
+}
+
+fn pose_at(time: f64) -> spinal_body::Pose {
+    let leg = spinal_body::LegPose {
+        hip: [time, 1.0],
+        knee: [time, 0.5],
+        ankle: [time, 0.1],
+        heel: [time - 0.05, 0.0],
+        mtp: [time + 0.1, 0.0],
+        toe: [time + 0.15, 0.0],
+        toe_top: [time + 0.15, 0.02],
+    };
+    spinal_body::Pose {
+        time,
+        pelvis: [[time, 1.0]; 4],
+        legs: [leg; 2],
+    }
+}
+
+#[test]
+fn fig3a_frames_are_evenly_spaced_over_the_last_whole_cycle() {
+    let poses: Vec<_> = (0..=1000).map(|i| pose_at(f64::from(i) * 0.01)).collect();
+    let frames = cycle_frames(&poses, &[1.0, 3.0, 5.0, 12.0], 4).expect("two strikes inside");
+    let times: Vec<f64> = frames.iter().map(|p| p.time).collect();
+    // Strikes after the last pose do not count: the last whole cycle is 3 s to 5 s.
+    for (t, want) in times.iter().zip([3.0, 3.5, 4.0, 4.5]) {
+        assert!((t - want).abs() < 0.006, "{times:?}");
+    }
+    assert!(cycle_frames(&poses, &[4.0, 11.0], 4).is_none());
+    assert!(cycle_frames(&[], &[1.0, 2.0], 4).is_none());
+}

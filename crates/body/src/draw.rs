@@ -133,46 +133,113 @@ fn bounds(poses: &[Pose]) -> (f64, f64) {
     }
 }
 
-/// Posture frames side by side (like the paper's Fig. 3a), each over its own piece of terrain.
-pub fn stick_figure_svg(poses: &[Pose], terrain: &Terrain) -> String {
-    let spacing = 0.9;
-    let (ylo, yhi) = bounds(poses);
-    let width = (poses.len().max(1) as f64 * spacing) * SCALE;
-    let top = -(yhi + 0.1) * SCALE;
-    let height = (yhi - ylo + 0.25) * SCALE;
+/// One row of [`frame_strips_svg`]: posture frames side by side, each over its own piece of
+/// terrain, with a title above and a label under each frame.
+#[derive(Debug, Clone, Copy)]
+pub struct FrameStrip<'a> {
+    /// Written above the row; empty for none.
+    pub title: &'a str,
+    /// The frames, left to right.
+    pub poses: &'a [Pose],
+    /// One label per frame, written under it (missing labels give the frame's time).
+    pub labels: &'a [String],
+    /// The ground each frame is drawn on.
+    pub terrain: &'a Terrain,
+}
+
+/// Rows of posture frames (the paper's Fig. 3a: the model and a human at the same points of
+/// the gait cycle), one row under the other, frame `i` of every row in the same column.
+pub fn frame_strips_svg(strips: &[FrameStrip<'_>]) -> String {
+    const TITLE_PX: f64 = 28.0;
+    // Wide enough for the longest step drawn: no frame reaches into its neighbour's column.
+    let widest = strips
+        .iter()
+        .flat_map(|s| s.poses)
+        .map(|p| {
+            let (lo, hi) = x_extent(p);
+            hi - lo
+        })
+        .fold(0.6, f64::max);
+    let spacing = widest + 0.15;
+    let columns = strips.iter().map(|s| s.poses.len()).max().unwrap_or(0);
+    let width = columns.max(1) as f64 * spacing * SCALE;
+    let mut rows = String::new();
+    let mut top = 0.0; // px, where the next row begins
+    for s in strips {
+        let (ylo, yhi) = bounds(s.poses);
+        // World y is up and SVG y down: the row's origin sits `yhi + 0.1` m under its title.
+        let origin = top + TITLE_PX + (yhi + 0.1) * SCALE;
+        let _ = writeln!(rows, r#"<g transform="translate(0,{origin:.1})">"#);
+        if !s.title.is_empty() {
+            let _ = writeln!(
+                rows,
+                r##"<text x="10" y="{:.1}" font-family="sans-serif" font-size="15" font-weight="bold" fill="#333">{}</text>"##,
+                -(yhi + 0.1) * SCALE - 10.0,
+                escape(s.title)
+            );
+        }
+        for (i, p) in s.poses.iter().enumerate() {
+            let (lo, hi) = x_extent(p);
+            let (mid, centre) = ((lo + hi) / 2.0, (i as f64 + 0.5) * spacing);
+            let dx = centre - mid;
+            terrain_svg(
+                &mut rows,
+                s.terrain,
+                mid - spacing * 0.47,
+                mid + spacing * 0.47,
+                dx,
+            );
+            for (pts, colour, filled) in shapes(&p.shifted(dx, 0.0)) {
+                let _ = writeln!(rows, "{}", shape_element(&pts, colour, filled, ""));
+            }
+            let label = s
+                .labels
+                .get(i)
+                .map_or_else(|| format!("{:.2} s", p.time), |l| escape(l));
+            let _ = writeln!(
+                rows,
+                r##"<text x="{:.1}" y="{:.1}" font-family="sans-serif" font-size="14" text-anchor="middle" fill="#555">{label}</text>"##,
+                centre * SCALE,
+                -(ylo - 0.12) * SCALE,
+            );
+        }
+        rows.push_str("</g>\n");
+        top = origin - (ylo - 0.17) * SCALE;
+    }
+    let height = top.max(1.0);
     let mut out = String::new();
     let _ = writeln!(
         out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 {top:.1} {width:.1} {height:.1}" width="{width:.0}" height="{height:.0}">"#
+        r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {width:.1} {height:.1}" width="{width:.0}" height="{height:.0}">"#
     );
     let _ = writeln!(
         out,
-        r##"<rect x="0" y="{top:.1}" width="{width:.1}" height="{height:.1}" fill="#ffffff"/>"##
+        r##"<rect x="0" y="0" width="{width:.1}" height="{height:.1}" fill="#ffffff"/>"##
     );
-    for (i, p) in poses.iter().enumerate() {
-        let hx = p.hip()[0];
-        let dx = (i as f64 + 0.5) * spacing - hx;
-        terrain_svg(
-            &mut out,
-            terrain,
-            hx - spacing * 0.45,
-            hx + spacing * 0.45,
-            dx,
-        );
-        let q = p.shifted(dx, 0.0);
-        for (pts, colour, filled) in shapes(&q) {
-            let _ = writeln!(out, "{}", shape_element(&pts, colour, filled, ""));
-        }
-        let _ = writeln!(
-            out,
-            r##"<text x="{:.1}" y="{:.1}" font-family="sans-serif" font-size="14" text-anchor="middle" fill="#555">{:.2} s</text>"##,
-            (i as f64 + 0.5) * spacing * SCALE,
-            -(ylo - 0.12) * SCALE,
-            p.time
-        );
-    }
+    out.push_str(&rows);
     out.push_str("</svg>\n");
     out
+}
+
+/// The horizontal extent of a pose, m.
+fn x_extent(p: &Pose) -> (f64, f64) {
+    p.pelvis
+        .iter()
+        .chain(
+            p.legs
+                .iter()
+                .flat_map(|l| [&l.hip, &l.knee, &l.ankle, &l.heel, &l.toe, &l.toe_top]),
+        )
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), q| {
+            (lo.min(q[0]), hi.max(q[0]))
+        })
+}
+
+/// Text for an SVG element's content.
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 fn shape_element(pts: &str, colour: &str, filled: bool, inner: &str) -> String {
@@ -272,4 +339,80 @@ pub fn animation_svg(poses: &[Pose], terrain: &Terrain) -> String {
     );
     out.push_str("</svg>\n");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{BodyConfig, LegAngles};
+    use crate::posture::posture;
+
+    fn legs(hip: f64, knee: f64) -> LegAngles {
+        LegAngles {
+            hip_deg: hip,
+            knee_deg: knee,
+            ankle_deg: 0.0,
+            toe_deg: 0.0,
+        }
+    }
+
+    /// The x coordinates (px) of every point of every shape in `svg`, frame by frame: a frame
+    /// is what comes before its label.
+    fn frame_xs(row: &str) -> Vec<Vec<f64>> {
+        row.split(r#"text-anchor="middle""#)
+            .filter(|f| f.contains("points="))
+            .map(|f| {
+                f.split("points=\"")
+                    .skip(1)
+                    .flat_map(|p| p.split('"').next().unwrap_or("").split(' '))
+                    .filter_map(|xy| xy.split(',').next()?.parse::<f64>().ok())
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn frames_keep_to_their_columns_and_rows_keep_their_labels() {
+        let cfg = BodyConfig::default();
+        let wide = posture(&cfg, legs(-35.0, 0.0), legs(40.0, 10.0)).expect("pose");
+        let narrow = posture(&cfg, legs(0.0, 0.0), legs(5.0, 20.0)).expect("pose");
+        let flat = Terrain::flat();
+        let labels = ["a <1>".to_owned(), "b".to_owned()];
+        let poses = [wide, narrow];
+        let svg = frame_strips_svg(&[
+            FrameStrip {
+                title: "first & only",
+                poses: &poses,
+                labels: &labels,
+                terrain: &flat,
+            },
+            FrameStrip {
+                title: "",
+                poses: &poses[..1],
+                labels: &[],
+                terrain: &flat,
+            },
+        ]);
+        assert!(svg.contains("first &amp; only") && svg.contains("a &lt;1&gt;"));
+        // The second row has no labels: its frame is labelled with its time.
+        assert!(svg.contains(">0.00 s</text>"));
+        let width: f64 = svg
+            .split("viewBox=\"0 0 ")
+            .nth(1)
+            .and_then(|v| v.split(' ').next())
+            .and_then(|w| w.parse().ok())
+            .expect("viewBox");
+        let column = width / 2.0;
+        let rows: Vec<&str> = svg.split("<g transform").skip(1).collect();
+        assert_eq!(rows.len(), 2);
+        for row in rows {
+            for (i, xs) in frame_xs(row).iter().enumerate() {
+                let (lo, hi) = (i as f64 * column, (i + 1) as f64 * column);
+                assert!(
+                    xs.iter().all(|&x| x >= lo && x <= hi),
+                    "frame {i} leaves its column [{lo}, {hi}]: {xs:?}"
+                );
+            }
+        }
+    }
 }

@@ -60,6 +60,7 @@ mod draw;
 mod ground;
 mod muscle;
 mod names;
+mod posture;
 mod terrain;
 
 pub use biped::Biped;
@@ -68,9 +69,10 @@ pub use config::{
     LaunchConfig, LegAngles, MuscleConfig, MusclesConfig, PelvisConfig, SegmentConfig, SimConfig,
     StimulusConfig,
 };
-pub use draw::{animation_svg, stick_figure_svg, LegPose, Pose};
+pub use draw::{animation_svg, frame_strips_svg, FrameStrip, LegPose, Pose};
 pub use muscle::{LinearHill, MuscleModel};
 pub use names::{muscle_names, sensor_names, MuscleId, SensorId, SensorKind, Side, MUSCLE_KINDS};
+pub use posture::posture;
 pub use terrain::{
     Obstacle, Terrain, DEFAULT_OBSTACLE_DISTANCE, DEFAULT_OBSTACLE_HEIGHT, DEFAULT_SLOPE_START,
     MAX_SLOPE_DEG, OBSTACLE_LENGTH,
