@@ -576,3 +576,35 @@ fn fig3a_compares_the_model_and_a_human_at_the_same_points_of_the_cycle() {
     let svg = std::fs::read_to_string(short.path().join("fig3a.svg")).expect("fig3a.svg");
     assert!(svg.contains("no whole gait cycle") && !svg.contains("human:"));
 }
+
+/// On the obstacle, fig5.svg shows the walk over it (Fig. 5a); flat ground has no fig5.svg.
+#[test]
+fn fig5_shows_the_walk_over_the_obstacle() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = run_biped_cli(dir.path(), &["--duration", "4", "--terrain", "obstacle"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(dir.path().join("fig5.svg")).expect("fig5.svg");
+    assert!(svg.contains("over the obstacle: 45 mm high, 1.5 m ahead"));
+    // The obstacle is drawn in some of the frames, not all: they start before it.
+    let drawn = svg.matches(r##"fill="#a0825a""##).count();
+    assert!(
+        (1..8).contains(&drawn),
+        "the obstacle is drawn {drawn} times"
+    );
+    let html = std::fs::read_to_string(dir.path().join("report.html")).expect("report.html");
+    assert!(html.contains("Fig. 5a: over the obstacle"));
+
+    let flat = tempfile::tempdir().unwrap();
+    assert_eq!(
+        run_biped_cli(flat.path(), &["--duration", "1"])
+            .status
+            .code(),
+        Some(0)
+    );
+    assert!(!flat.path().join("fig5.svg").exists());
+}

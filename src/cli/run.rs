@@ -356,6 +356,7 @@ fn write_report(
         .filter(|p| !p.rows.is_empty())
         .collect();
     let stick = fig3a(&tr.poses, out.heel_strikes()[1], body, terrain, reference);
+    let over = fig5(&tr.poses, terrain);
     let anim = (!tr.poses.is_empty()).then(|| spinal_body::animation_svg(&tr.poses, terrain));
     let title = format!("{} on {}", a.file.display(), terrain);
     let data = RunData {
@@ -375,6 +376,7 @@ fn write_report(
         v_t: &tr.time,
         potentials: panels,
         stick_frames_svg: stick.as_deref(),
+        obstacle_frames_svg: over.as_deref(),
         animation_svg: anim.as_deref(),
         reference,
     };
@@ -493,6 +495,47 @@ fn entrainment(
 }
 
 /// About eight evenly spaced poses for the stick-frame strip.
+/// Fig. 5a: eight frames of the walk over the first obstacle, from when the leading toe is
+/// half a metre short of it to when the trailing heel is 0.3 m past it (or the run's end).
+/// `None` on a terrain without obstacles, or when the walk ended before reaching one.
+fn fig5(poses: &[Pose], terrain: &Terrain) -> Option<String> {
+    let o = terrain.obstacles.first()?;
+    let c = terrain.obstacle_corners(o);
+    let (near, far) = (c[0][0].min(c[3][0]), c[1][0].max(c[2][0]));
+    let feet = |p: &Pose| {
+        p.legs
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), l| {
+                (lo.min(l.heel[0]), hi.max(l.toe[0]))
+            })
+    };
+    let start = poses
+        .iter()
+        .rposition(|p| feet(p).1 < near - 0.5)
+        .unwrap_or(0);
+    let end = poses
+        .iter()
+        .position(|p| feet(p).0 > far + 0.3)
+        .unwrap_or(poses.len().checked_sub(1)?);
+    if end <= start || feet(&poses[end]).1 < near {
+        return None;
+    }
+    let frames: Vec<Pose> = (0..FIG3A_FRAMES)
+        .map(|k| poses[start + (end - start) * k / (FIG3A_FRAMES - 1)])
+        .collect();
+    let title = format!(
+        "over the obstacle: {:.0} mm high, {} m ahead",
+        o.height * 1000.0,
+        o.distance
+    );
+    Some(frame_strips_svg(&[FrameStrip {
+        title: &title,
+        poses: &frames,
+        labels: &[],
+        terrain,
+    }]))
+}
+
 /// Frames in a row of Fig. 3a.
 const FIG3A_FRAMES: usize = 8;
 

@@ -1,4 +1,5 @@
-//! The figures and page of `spinal run`: fig3a.svg (stick frames), fig3b.svg (joint angles
+//! The figures and page of `spinal run`: fig3a.svg (stick frames), fig5.svg (over an
+//! obstacle), fig3b.svg (joint angles
 //! against the human band), fig4.svg (sensor and CPG potentials), contacts.svg and
 //! report.html, every one written atomically.
 
@@ -41,13 +42,16 @@ pub struct RunData<'a> {
     pub potentials: Vec<PotentialPanel<'a>>,
     /// Fig. 3a: the stick frames, an SVG document made by the body, if any.
     pub stick_frames_svg: Option<&'a str>,
+    /// Fig. 5a: frames of the walk over an obstacle, an SVG document made by the body, if any.
+    pub obstacle_frames_svg: Option<&'a str>,
     /// The walk as an animated SVG document made by the body, if any.
     pub animation_svg: Option<&'a str>,
     /// The human reference for Fig. 3b; `None` draws the model alone.
     pub reference: Option<&'a GaitCycle>,
 }
 
-/// Writes fig3b.svg, fig4.svg, contacts.svg, fig3a.svg (when given) and report.html into `dir`.
+/// Writes fig3b.svg, fig4.svg, contacts.svg, fig3a.svg and fig5.svg (when given) and report.html
+/// into `dir`.
 ///
 /// Fig. 3b averages the right leg's angles over its whole gait cycles (mean ± SD). Fig. 4
 /// shows two gait cycles from the second-to-last complete pair of cycles (or the whole run
@@ -97,11 +101,20 @@ pub fn write_run_report(dir: &Path, run: &RunData<'_>, summary: &Value) -> Resul
     if let Some(s) = run.stick_frames_svg {
         write_atomic(&dir.join("fig3a.svg"), s.as_bytes())?;
     }
+    if let Some(s) = run.obstacle_frames_svg {
+        write_atomic(&dir.join("fig5.svg"), s.as_bytes())?;
+    }
 
     let mut figures = Vec::new();
     if let Some(s) = run.stick_frames_svg {
         figures.push(Figure {
             caption: "Fig. 3a: the model and a human at the same points of the gait cycle",
+            svg: s,
+        });
+    }
+    if let Some(s) = run.obstacle_frames_svg {
+        figures.push(Figure {
+            caption: "Fig. 5a: over the obstacle",
             svg: s,
         });
     }
