@@ -550,6 +550,10 @@ fn fig3a_compares_the_model_and_a_human_at_the_same_points_of_the_cycle() {
     );
     let svg = std::fs::read_to_string(dir.path().join("fig3a.svg")).expect("fig3a.svg");
     assert!(svg.contains("model: its last whole gait cycle"));
+    let grf = std::fs::read_to_string(dir.path().join("grf.svg")).expect("grf.svg");
+    assert!(
+        grf.contains("Ground reaction force over the gait cycle") && grf.contains("model mean")
+    );
     let pct = [
         "0.0 %", "12.5 %", "25.0 %", "37.5 %", "50.0 %", "62.5 %", "75.0 %", "87.5 %",
     ];

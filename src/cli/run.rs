@@ -330,6 +330,17 @@ fn write_report(
         tr.contacts.iter().map(|c| c[side][part]).collect()
     };
     let cs = [contact(0, 0), contact(0, 1), contact(1, 0), contact(1, 1)];
+    let weight = body.total_mass() * body.sim.gravity;
+    // Body weights; none in zero gravity.
+    let right_grf: Vec<f64> = if weight > 0.0 {
+        cs[2]
+            .iter()
+            .zip(&cs[3])
+            .map(|(h, t)| (h + t) / weight)
+            .collect()
+    } else {
+        Vec::new()
+    };
     let labels = [
         "heel_contact[L]",
         "toe_contact[L]",
@@ -367,6 +378,7 @@ fn write_report(
             knee: &knee,
             ankle: &ankle,
         },
+        right_grf_bw: &right_grf,
         right_heel_strikes: out.heel_strikes()[1],
         contacts: labels
             .iter()

@@ -202,7 +202,6 @@ fn interp(t: &[f64], y: &[f64], x: f64) -> f64 {
     y[j - 1] + f * (y[j] - y[j - 1])
 }
 
-const WIDTH: f64 = 900.0;
 const PANEL_W: f64 = 230.0;
 const PANEL_H: f64 = 220.0;
 const LEFT: f64 = 70.0;
@@ -210,6 +209,20 @@ const GAP: f64 = 65.0;
 const TOP: f64 = 60.0;
 const MODEL: &str = "#c0392b";
 const HUMAN: &str = "#555555";
+
+/// One panel of [`cycle_panels_svg`]: a quantity over the gait cycle, the model's and the
+/// reference's, each as cycle positions (%) and a band.
+#[derive(Clone, Copy, Debug)]
+pub struct CyclePanel<'a> {
+    /// Written above the panel ("Knee").
+    pub title: &'a str,
+    /// The y axis's title, with its unit ("knee flexion (°)").
+    pub y_title: &'a str,
+    /// The model's mean ± SD, if any.
+    pub model: Option<(&'a [f64], &'a Band)>,
+    /// The reference's mean and range, if any.
+    pub reference: Option<(&'a [f64], &'a Band)>,
+}
 
 /// Renders hip, knee and ankle panels: the model's mean with its band (red), the human
 /// reference's mean (dashed) with its min–max band (grey). Either may be absent; a panel
@@ -220,33 +233,55 @@ pub fn joint_angles_svg(
     model: Option<&GaitCycle>,
     reference: Option<&GaitCycle>,
 ) -> String {
-    let height = TOP + PANEL_H + 70.0;
-    let mut svg = Svg::new(WIDTH, height);
-    svg.title(LEFT, 22.0, Anchor::Start, title);
-    legend(
-        &mut svg,
-        WIDTH - 330.0,
-        16.0,
-        model.is_some(),
-        reference.is_some(),
-    );
-
     type Pick = fn(&GaitCycle) -> &Band;
     let joints: [(&str, &str, Pick); 3] = [
-        ("hip", "flexion (°)", |g| &g.hip),
-        ("knee", "flexion (°)", |g| &g.knee),
-        ("ankle", "dorsiflexion (°)", |g| &g.ankle),
+        ("Hip", "hip flexion (°)", |g| &g.hip),
+        ("Knee", "knee flexion (°)", |g| &g.knee),
+        ("Ankle", "ankle dorsiflexion (°)", |g| &g.ankle),
     ];
-    for (j, (name, y_title, pick)) in joints.iter().enumerate() {
-        let left = LEFT + j as f64 * (PANEL_W + GAP);
-        let bands: Vec<(&[f64], &Band)> = [model, reference]
-            .into_iter()
-            .flatten()
-            .map(|g| (g.pct.as_slice(), pick(g)))
-            .collect();
+    let panels: Vec<CyclePanel<'_>> = joints
+        .iter()
+        .map(|&(title, y_title, pick)| CyclePanel {
+            title,
+            y_title,
+            model: model.map(|g| (g.pct.as_slice(), pick(g))),
+            reference: reference.map(|g| (g.pct.as_slice(), pick(g))),
+        })
+        .collect();
+    cycle_panels_svg(title, &panels)
+}
+
+/// Renders panels side by side over the gait cycle (0–100 %), in the manner of Fig. 3b: in
+/// each, the model's mean with its band (red) and the reference's mean (dashed) with its
+/// range (grey). The legend names only what some panel shows.
+#[must_use]
+pub fn cycle_panels_svg(title: &str, panels: &[CyclePanel<'_>]) -> String {
+    let n = panels.len().max(1) as f64;
+    // A lone panel takes the width of two, so that its title and legend fit above it.
+    let panel_w = if panels.len() <= 1 {
+        2.0 * PANEL_W
+    } else {
+        PANEL_W
+    };
+    let width = LEFT + n * panel_w + (n - 1.0) * GAP + 10.0;
+    let height = TOP + PANEL_H + 70.0;
+    let mut svg = Svg::new(width, height);
+    svg.title(LEFT, 22.0, Anchor::Start, title);
+    let any_model = panels.iter().any(|p| p.model.is_some());
+    let any_reference = panels.iter().any(|p| p.reference.is_some());
+    // Right of the title when there is room for both, under it otherwise.
+    let (lx, ly) = if width >= 900.0 {
+        (width - 330.0, 16.0)
+    } else {
+        (LEFT, 30.0)
+    };
+    legend(&mut svg, lx, ly, any_model, any_reference);
+    for (j, p) in panels.iter().enumerate() {
+        let left = LEFT + j as f64 * (panel_w + GAP);
         let y_ext = extent(
-            bands
-                .iter()
+            [p.model, p.reference]
+                .into_iter()
+                .flatten()
                 .flat_map(|(_, b)| b.lo.iter().chain(&b.hi).chain(&b.mean)),
         )
         .unwrap_or((-10.0, 10.0));
@@ -254,42 +289,34 @@ pub fn joint_angles_svg(
         let frame = Frame::new(
             left,
             TOP,
-            PANEL_W,
+            panel_w,
             PANEL_H,
             (0.0, 100.0),
             (y_ext.0 - pad, y_ext.1 + pad),
         );
-        frame.y_axis(&mut svg, &format!("{name} {y_title}"));
+        frame.y_axis(&mut svg, p.y_title);
         frame.x_axis(&mut svg, "gait cycle (%)", true);
         svg.text(
-            left + PANEL_W / 2.0,
+            left + panel_w / 2.0,
             TOP - 8.0,
             Anchor::Middle,
             13.0,
-            &capitalise(name),
+            p.title,
         );
-        if let Some(r) = reference {
-            let b = pick(r);
-            svg.path(
-                &frame.band(&r.pct, &b.lo, &b.hi),
-                "none",
-                0.0,
-                "#bbbbbb",
-                0.5,
-            );
-            let d = frame.polyline(&r.pct, &b.mean);
+        if let Some((pct, b)) = p.reference {
+            svg.path(&frame.band(pct, &b.lo, &b.hi), "none", 0.0, "#bbbbbb", 0.5);
+            let d = frame.polyline(pct, &b.mean);
             svg.raw(&format!(
                 "<path d=\"{d}\" stroke=\"{HUMAN}\" stroke-width=\"1.5\" fill=\"none\" stroke-dasharray=\"5 3\"/>\n"
             ));
         }
-        if let Some(m) = model {
-            let b = pick(m);
-            svg.path(&frame.band(&m.pct, &b.lo, &b.hi), "none", 0.0, MODEL, 0.25);
-            svg.path(&frame.polyline(&m.pct, &b.mean), MODEL, 2.0, "none", 1.0);
+        if let Some((pct, b)) = p.model {
+            svg.path(&frame.band(pct, &b.lo, &b.hi), "none", 0.0, MODEL, 0.25);
+            svg.path(&frame.polyline(pct, &b.mean), MODEL, 2.0, "none", 1.0);
         }
-        if model.is_none() && reference.is_none() {
+        if p.model.is_none() && p.reference.is_none() {
             svg.text(
-                left + PANEL_W / 2.0,
+                left + panel_w / 2.0,
                 TOP + PANEL_H / 2.0,
                 Anchor::Middle,
                 12.0,
@@ -318,13 +345,5 @@ fn legend(svg: &mut Svg, x: f64, y: f64, model: bool, human: bool) {
             y0 = super::svg::num(y + 5.0)
         ));
         svg.text(x + 32.0, y + 9.0, Anchor::Start, 11.0, "human mean, range");
-    }
-}
-
-fn capitalise(s: &str) -> String {
-    let mut c = s.chars();
-    match c.next() {
-        Some(f) => f.to_uppercase().chain(c).collect(),
-        None => String::new(),
     }
 }

@@ -24,7 +24,10 @@ mod svg;
 mod tests;
 
 pub use entrainment::{entrainment_svg, EntrainmentRun};
-pub use gait::{cycle_band, cycle_pct, joint_angles_svg, parse_gait_reference, Band, GaitCycle};
+pub use gait::{
+    cycle_band, cycle_panels_svg, cycle_pct, joint_angles_svg, parse_gait_reference, Band,
+    CyclePanel, GaitCycle,
+};
 pub use html::{report_html, Figure, ReportPage};
 pub use lines::{contact_forces_svg, line_plot_svg, Line, LinePlot};
 pub use potentials::{potentials_svg, PotentialPanel, Potentials, VoltageRow};

@@ -3,7 +3,10 @@
 //! against the human band), fig4.svg (sensor and CPG potentials), contacts.svg and
 //! report.html, every one written atomically.
 
-use super::gait::{cycle_band, cycle_pct, joint_angles_svg, parse_gait_reference, GaitCycle};
+use super::gait::{
+    cycle_band, cycle_panels_svg, cycle_pct, joint_angles_svg, parse_gait_reference, CyclePanel,
+    GaitCycle,
+};
 use super::html::{report_html, Figure, ReportPage};
 use super::lines::{contact_forces_svg, Line};
 use super::potentials::{potentials_svg, PotentialPanel, Potentials, VoltageRow};
@@ -32,6 +35,9 @@ pub struct RunData<'a> {
     pub t: &'a [f64],
     /// The right leg's joint angles (the leg of Fig. 3b).
     pub right: LegAngles<'a>,
+    /// The right foot's ground reaction force, heel and toe together, in body weights, at
+    /// [`RunData::t`] (empty for none).
+    pub right_grf_bw: &'a [f64],
     /// Heel-strike times of the right leg (s): the gait cycles.
     pub right_heel_strikes: &'a [f64],
     /// Contact forces (N) at [`RunData::t`], one labelled line per sensor.
@@ -50,7 +56,7 @@ pub struct RunData<'a> {
     pub reference: Option<&'a GaitCycle>,
 }
 
-/// Writes fig3b.svg, fig4.svg, contacts.svg, fig3a.svg and fig5.svg (when given) and report.html
+/// Writes fig3b.svg, grf.svg, fig4.svg, contacts.svg, fig3a.svg and fig5.svg (when given) and report.html
 /// into `dir`.
 ///
 /// Fig. 3b averages the right leg's angles over its whole gait cycles (mean ± SD). Fig. 4
@@ -68,6 +74,8 @@ pub fn write_run_report(dir: &Path, run: &RunData<'_>, summary: &Value) -> Resul
         run.reference,
     );
     write_atomic(&dir.join("fig3b.svg"), fig3b.as_bytes())?;
+    let grf = grf_svg(run, points);
+    write_atomic(&dir.join("grf.svg"), grf.as_bytes())?;
 
     let (w0, w1) = fig4_window(run.right_heel_strikes, run.v_t);
     let (i0, i1) = index_window(run.v_t, w0, w1);
@@ -123,6 +131,10 @@ pub fn write_run_report(dir: &Path, run: &RunData<'_>, summary: &Value) -> Resul
         svg: &fig3b,
     });
     figures.push(Figure {
+        caption: "Ground reaction force of the right foot over the gait cycle",
+        svg: &grf,
+    });
+    figures.push(Figure {
         caption: "Fig. 4: sensor and CPG neuron membrane potentials",
         svg: &fig4,
     });
@@ -150,6 +162,25 @@ fn model_cycle(run: &RunData<'_>, points: usize) -> Option<GaitCycle> {
         ankle: cycle_band(run.t, run.right.ankle, s, points)?,
         vgrf: None,
     })
+}
+
+/// The right foot's ground reaction force over its gait cycle against the reference's
+/// vertical force, both in body weights.
+fn grf_svg(run: &RunData<'_>, points: usize) -> String {
+    let pct = cycle_pct(points);
+    let model = cycle_band(run.t, run.right_grf_bw, run.right_heel_strikes, points);
+    let reference = run
+        .reference
+        .and_then(|r| Some((r.pct.as_slice(), r.vgrf.as_ref()?)));
+    cycle_panels_svg(
+        "Ground reaction force over the gait cycle",
+        &[CyclePanel {
+            title: "Right foot",
+            y_title: "force (body weights)",
+            model: model.as_ref().map(|b| (pct.as_slice(), b)),
+            reference,
+        }],
+    )
 }
 
 /// Two whole gait cycles near the end of the run (steady walking), or the whole run.

@@ -585,3 +585,42 @@ fn fig3a_frames_are_evenly_spaced_over_the_last_whole_cycle() {
     assert!(cycle_frames(&poses, &[4.0, 11.0], 4).is_none());
     assert!(cycle_frames(&[], &[1.0, 2.0], 4).is_none());
 }
+
+#[test]
+fn a_lone_cycle_panel_is_wide_and_names_only_what_it_shows() {
+    let r = synthetic_reference();
+    let panel = |model: bool, reference: bool| CyclePanel {
+        title: "Right foot",
+        y_title: "force (body weights)",
+        model: model.then_some((r.pct.as_slice(), &r.knee)),
+        reference: reference.then_some((r.pct.as_slice(), &r.hip)),
+    };
+    let both = cycle_panels_svg("GRF", &[panel(true, true)]);
+    let doc = parse(&both);
+    let t = texts(&doc);
+    for want in [
+        "GRF",
+        "Right foot",
+        "force (body weights)",
+        "model mean ± SD",
+        "human mean, range",
+    ] {
+        assert!(t.iter().any(|x| x == want), "missing {want}: {t:?}");
+    }
+    let width: f64 = doc
+        .root_element()
+        .attribute("width")
+        .and_then(|w| w.parse().ok())
+        .expect("width");
+    let three = parse(&joint_angles_svg("", Some(&r), None))
+        .root_element()
+        .attribute("width")
+        .and_then(|w| w.parse::<f64>().ok())
+        .expect("width");
+    assert!(width > 400.0 && width < three, "{width} against {three}");
+    let model_only = texts(&parse(&cycle_panels_svg("", &[panel(true, false)])));
+    assert!(model_only.iter().any(|x| x == "model mean ± SD"));
+    assert!(!model_only.iter().any(|x| x == "human mean, range"));
+    let none = texts(&parse(&cycle_panels_svg("", &[panel(false, false)])));
+    assert!(none.iter().any(|x| x == "no data"));
+}
