@@ -647,3 +647,55 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
     let tuned = std::fs::read_to_string(&out_file).unwrap();
     assert!(tuned.contains("annealed to 0 by generation 1,"), "{tuned}");
 }
+
+/// A gait reference the user names must load: `spinal run` and `spinal tune` stop with an
+/// error naming the file and what is wrong with it, before running anything.
+#[test]
+fn a_named_gait_reference_that_cannot_be_read_is_an_error() {
+    let dir = tmp();
+    let bad = dir.path().join("ref.csv");
+    std::fs::write(&bad, "pct,hip\n0,1\n").expect("write");
+    let bad = bad.to_str().expect("utf-8 path");
+    let missing = dir.path().join("none.csv");
+    let missing = missing.to_str().expect("utf-8 path");
+    let out_dir = dir.path().join("run");
+    let out_dir = out_dir.to_str().expect("utf-8 path");
+    let ck = dir.path().join("ck.json");
+    let ck = ck.to_str().expect("utf-8 path");
+    for (reference, why) in [(bad, "no column `gait_cycle_pct`"), (missing, "none.csv")] {
+        let run = spinal(&[
+            "run",
+            "networks/biped.snn",
+            "--quiet",
+            "--duration",
+            "0.2",
+            "--gait-reference",
+            reference,
+            "--out",
+            out_dir,
+        ]);
+        assert_eq!(code(&run), 1, "{}", stderr(&run));
+        assert!(
+            stderr(&run).contains(reference) && stderr(&run).contains(why),
+            "{}",
+            stderr(&run)
+        );
+        assert!(!Path::new(out_dir).exists(), "run wrote output");
+        let tune = spinal(&[
+            "tune",
+            "networks/biped.snn",
+            "--generations",
+            "1",
+            "--duration",
+            "0.2",
+            "--quiet",
+            "--gait-reference",
+            reference,
+            "--checkpoint",
+            ck,
+        ]);
+        assert_eq!(code(&tune), 1, "{}", stderr(&tune));
+        assert!(stderr(&tune).contains(why), "{}", stderr(&tune));
+        assert!(!Path::new(ck).exists(), "tune wrote a checkpoint");
+    }
+}

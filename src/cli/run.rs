@@ -3,10 +3,10 @@
 //! Exit 0 when the biped walked the whole duration, 3 when it fell, 1 on any error.
 
 use crate::report::{
-    cycle_frames, entrainment_svg, parse_gait_reference, write_run_report, EntrainmentRun,
-    GaitCycle, LegAngles, Line, PotentialPanel, RunData, VoltageRow,
+    cycle_frames, entrainment_svg, write_run_report, EntrainmentRun, GaitCycle, LegAngles, Line,
+    PotentialPanel, RunData, VoltageRow,
 };
-use crate::sim::{alternates, ClosedLoop, GaitReference, Lesion, RunOptions, Summary, Wiring};
+use crate::sim::{alternates, ClosedLoop, Lesion, RunOptions, Summary, Wiring};
 use crate::Front;
 use spinal_body::{
     frame_strips_svg, posture, BodyConfig, FrameStrip, Pose, SensorId, Side, Terrain,
@@ -216,6 +216,7 @@ fn run_inner(a: &Args) -> Result<u8, String> {
     }
     super::robustness::check_args(a.robustness, a.robustness_scale)?;
     let cut = cut_sensors(&a.cut)?;
+    let reference = super::gait_reference(a.gait_reference.as_deref())?;
     let cut_note = (!cut.is_empty()).then(|| {
         let names: Vec<String> = cut.iter().map(|s| s.name()).collect();
         format!("afferents cut (deliver 0): {}", names.join(", "))
@@ -251,11 +252,6 @@ fn run_inner(a: &Args) -> Result<u8, String> {
         .map_err(|e| format!("{}: {e}", a.file.display()))?;
     bar.finish_and_clear();
 
-    let ref_path = GaitReference::locate(a.gait_reference.as_deref());
-    let reference = match &ref_path {
-        Some(p) => GaitReference::load(p).map_err(|e| e.to_string()),
-        None => Err("not found: give --gait-reference or set SPINAL_GAIT_REFERENCE".to_string()),
-    };
     let (mut summary, _metrics) = Summary::new(
         &out,
         duration,
@@ -270,12 +266,8 @@ fn run_inner(a: &Args) -> Result<u8, String> {
     crate::cli::write_atomic(&a.out.join("summary.json"), json.as_bytes())?;
 
     // The report: figures and page, from the trace.
-    let report_ref: Option<GaitCycle> = reference
-        .as_ref()
-        .ok()
-        .and_then(|r| std::fs::read_to_string(&r.path).ok())
-        .and_then(|t| parse_gait_reference(&t).ok());
-    write_report(a, &out, &summary, (&body, &terrain), report_ref.as_ref())?;
+    let report_ref = reference.as_ref().ok().map(|r| &r.cycle);
+    write_report(a, &out, &summary, (&body, &terrain), report_ref)?;
     if a.entrainment {
         entrainment(a, &p, &body, &terrain, duration)?;
     }

@@ -32,10 +32,7 @@ pub use html::{report_html, Figure, ReportPage};
 pub use lines::{contact_forces_svg, line_plot_svg, Line, LinePlot};
 pub use potentials::{potentials_svg, PotentialPanel, Potentials, VoltageRow};
 pub use raster::{raster_svg, Raster};
-pub use run::{
-    cycle_frames, gait_reference_candidates, load_gait_reference, write_run_report, LegAngles,
-    RunData,
-};
+pub use run::{cycle_frames, write_run_report, LegAngles, RunData};
 
 /// One spike of a raster: its time and its row.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -4,15 +4,14 @@
 //! report.html, every one written atomically.
 
 use super::gait::{
-    cycle_band, cycle_panels_svg, cycle_pct, joint_angles_svg, parse_gait_reference, CyclePanel,
-    GaitCycle,
+    cycle_band, cycle_panels_svg, cycle_pct, joint_angles_svg, CyclePanel, GaitCycle,
 };
 use super::html::{report_html, Figure, ReportPage};
 use super::lines::{contact_forces_svg, Line};
 use super::potentials::{potentials_svg, PotentialPanel, Potentials, VoltageRow};
 use crate::cli::write_atomic;
 use serde_json::Value;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Joint angles of one leg (°, in the human reference's conventions: hip and knee flexion,
 /// ankle dorsiflexion positive), one value per sample time.
@@ -207,40 +206,6 @@ fn index_window(t: &[f64], a: f64, b: f64) -> (usize, usize) {
     let i0 = t.partition_point(|&x| x < a);
     let i1 = t.partition_point(|&x| x <= b).max(i0);
     (i0, i1)
-}
-
-/// Where the normative gait table is looked for at run time: `$SPINAL_GAIT_REFERENCE`, then
-/// `shared/gait-reference/` beside the working directory and beside the source tree.
-#[must_use]
-pub fn gait_reference_candidates() -> Vec<PathBuf> {
-    const REL: &str = "gait-reference/scone_norm_gait_101pt.csv";
-    let mut out = Vec::new();
-    if let Some(p) = std::env::var_os("SPINAL_GAIT_REFERENCE") {
-        out.push(PathBuf::from(p));
-    }
-    out.push(Path::new("../shared").join(REL));
-    out.push(Path::new("shared").join(REL));
-    out.push(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared")).join(REL));
-    out
-}
-
-/// Reads the normative gait table from the first candidate that exists (see
-/// [`gait_reference_candidates`]). `Ok(None)` when there is none; an error when one exists
-/// but cannot be read or parsed.
-///
-/// # Errors
-/// The path and what is wrong with the file.
-pub fn load_gait_reference() -> Result<Option<GaitCycle>, String> {
-    for p in gait_reference_candidates() {
-        if p.is_file() {
-            let text = std::fs::read_to_string(&p)
-                .map_err(|e| format!("{}: cannot read: {e}", p.display()))?;
-            return parse_gait_reference(&text)
-                .map(Some)
-                .map_err(|e| format!("{}: {e}", p.display()));
-        }
-    }
-    Ok(None)
 }
 
 /// Poses for Fig. 3a: `n` frames evenly spread over the last whole gait cycle of `strikes`

@@ -23,6 +23,7 @@
 //!   with the reference mean curve: Pearson correlation and RMS difference (degrees).
 
 use super::trace::Trace;
+use crate::report::{parse_gait_reference, GaitCycle};
 use spinal_body::{Biped, SensorId, Side};
 use std::path::{Path, PathBuf};
 
@@ -137,6 +138,8 @@ pub struct GaitReference {
     pub knee: Vec<f64>,
     /// Ankle dorsiflexion, degrees.
     pub ankle: Vec<f64>,
+    /// The whole table as read (means, ranges and the vertical force), for the plots.
+    pub cycle: GaitCycle,
 }
 
 /// Why the reference could not be read.
@@ -153,9 +156,8 @@ impl std::fmt::Display for ReferenceError {
 const REFERENCE_FILE: &str = "scone_norm_gait_101pt.csv";
 
 impl GaitReference {
-    /// Reads the reference CSV (`gait_cycle_pct`, `hip_flexion_deg_mean`,
-    /// `knee_flexion_deg_mean`, `ankle_dorsiflexion_deg_mean` columns, 101 rows). `path` is
-    /// the file or the folder holding it.
+    /// Reads the reference table (see [`parse_gait_reference`]): 101 rows, one per percent
+    /// of the cycle from 0 to 100. `path` is the file or the folder holding it.
     ///
     /// # Errors
     /// A message naming the file and what is wrong.
@@ -165,60 +167,30 @@ impl GaitReference {
         } else {
             path.to_path_buf()
         };
-        let text = std::fs::read_to_string(&file)
-            .map_err(|e| ReferenceError(format!("{}: {e}", file.display())))?;
-        let mut lines = text.lines();
-        let header: Vec<&str> = lines
-            .next()
-            .unwrap_or("")
-            .split(',')
-            .map(str::trim)
-            .collect();
-        let col = |name: &str| {
-            header
+        let fail = |m: String| ReferenceError(format!("{}: {m}", file.display()));
+        let text = std::fs::read_to_string(&file).map_err(|e| fail(e.to_string()))?;
+        // The parser's messages name the table; here the file is named instead.
+        let cycle = parse_gait_reference(&text)
+            .map_err(|m| fail(m.trim_start_matches("gait reference: ").to_owned()))?;
+        let whole_percents = cycle.pct.len() == 101
+            && cycle
+                .pct
                 .iter()
-                .position(|h| *h == name)
-                .ok_or_else(|| ReferenceError(format!("{}: no `{name}` column", file.display())))
-        };
-        let (ch, ck, ca) = (
-            col("hip_flexion_deg_mean")?,
-            col("knee_flexion_deg_mean")?,
-            col("ankle_dorsiflexion_deg_mean")?,
-        );
-        let mut r = GaitReference {
-            path: file.clone(),
-            hip: Vec::new(),
-            knee: Vec::new(),
-            ankle: Vec::new(),
-        };
-        for (n, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-            let get = |c: usize| -> Result<f64, ReferenceError> {
-                cells
-                    .get(c)
-                    .and_then(|s| s.parse::<f64>().ok())
-                    .filter(|v| v.is_finite())
-                    .ok_or_else(|| {
-                        ReferenceError(format!(
-                            "{}:{}: not a number in column {}",
-                            file.display(),
-                            n + 2,
-                            c + 1
-                        ))
-                    })
-            };
-            r.hip.push(get(ch)?);
-            r.knee.push(get(ck)?);
-            r.ankle.push(get(ca)?);
-        }
-        if r.hip.len() != 101 {
-            return Err(ReferenceError(format!(
-                "{}: {} rows, expected 101 (0..100 %)",
-                file.display(),
-                r.hip.len()
+                .enumerate()
+                .all(|(i, p)| (p - i as f64).abs() < 1e-9);
+        if !whole_percents {
+            return Err(fail(format!(
+                "{} rows, expected 101, one per percent of the cycle (0..100)",
+                cycle.pct.len()
             )));
         }
-        Ok(r)
+        Ok(GaitReference {
+            path: file.clone(),
+            hip: cycle.hip.mean.clone(),
+            knee: cycle.knee.mean.clone(),
+            ankle: cycle.ankle.mean.clone(),
+            cycle,
+        })
     }
 
     /// Finds the reference: `explicit` if given, else `$SPINAL_GAIT_REFERENCE`, else
@@ -507,6 +479,7 @@ mod tests {
             hip,
             knee: (0..101).map(|q| -tent(q)).collect(),
             ankle: vec![0.0; 101],
+            cycle: GaitCycle::default(),
         };
         let m = metrics(&c, &tr, Some(&r));
         let corr = m.correlation.unwrap();
@@ -578,6 +551,27 @@ mod tests {
         let r = GaitReference::load(&p).unwrap();
         assert!((r.hip[0] - 33.0).abs() < 1e-9);
         assert!((r.knee[72] - 63.4).abs() < 0.5);
+    }
+
+    #[test]
+    fn a_reference_not_sampled_at_every_percent_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("ref.csv");
+        let mut csv = String::from(
+            "gait_cycle_pct,hip_flexion_deg_min,hip_flexion_deg_mean,hip_flexion_deg_max,knee_flexion_deg_min,knee_flexion_deg_mean,knee_flexion_deg_max,ankle_dorsiflexion_deg_min,ankle_dorsiflexion_deg_mean,ankle_dorsiflexion_deg_max\n",
+        );
+        for i in 0..=50 {
+            csv.push_str(&format!("{},0,1,2,0,1,2,0,1,2\n", 2 * i));
+        }
+        std::fs::write(&p, &csv).unwrap();
+        let e = GaitReference::load(&p).unwrap_err();
+        assert!(e.0.contains("51 rows, expected 101"), "{e}");
+        std::fs::write(&p, "gait_cycle_pct,hip\n0,1\n").unwrap();
+        let e = GaitReference::load(&p).unwrap_err();
+        assert!(
+            e.0.contains("ref.csv") && e.0.contains("hip_flexion_deg"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -8,7 +8,6 @@ mod checkpoint;
 mod problem;
 
 use super::run::{body_config, launch_speed, prepare};
-use crate::sim::GaitReference;
 use crate::tune::cmaes::{default_population, Cmaes, CmaesState};
 use crate::tune::schedule::{assist_at, perturbed};
 use checkpoint::{Checkpoint, Expected, FORMAT};
@@ -242,10 +241,11 @@ fn run_inner(a: &Args) -> Result<(), String> {
             a.file.display()
         ));
     }
-    let reference = GaitReference::locate(a.gait_reference.as_deref())
-        .and_then(|r| GaitReference::load(&r).ok());
+    let reference = crate::cli::gait_reference(a.gait_reference.as_deref())?.ok();
     if reference.is_none() {
-        eprintln!("note: no gait reference found; the gait-shape stage scores only stance and knee timing");
+        eprintln!(
+            "note: no gait reference; the gait-shape stage scores only stance and knee timing"
+        );
     }
     let alternate = match a.alternate.as_slice() {
         [] => None,
