@@ -234,6 +234,35 @@ fn diff_exit_codes() {
         ])),
         2
     );
+    // A compiled JSON is known by its content, whatever its name; the text form is refused
+    // with a message saying what to diff instead.
+    let renamed = write(
+        dir.path(),
+        "hc.compiled",
+        &std::fs::read_to_string(&json).expect("json"),
+    );
+    assert_eq!(
+        code(&spinal(&["diff", "networks/half_center.snn", &renamed])),
+        0
+    );
+    let txt = dir.path().join("hc.txt").display().to_string();
+    assert_eq!(
+        code(&spinal(&[
+            "compile",
+            "networks/half_center.snn",
+            "-o",
+            &txt
+        ])),
+        0
+    );
+    let out = spinal(&["diff", &txt, "networks/half_center.snn"]);
+    assert_eq!(code(&out), 2);
+    assert!(stderr(&out).contains("--format json"), "{}", stderr(&out));
+    assert!(
+        !stderr(&out).contains("error[E"),
+        "read as source: {}",
+        stderr(&out)
+    );
 }
 
 /// A new output is readable by others, as a file made by `>` is; a rewritten one keeps the

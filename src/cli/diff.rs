@@ -15,19 +15,18 @@ pub(crate) struct Args {
     b: PathBuf,
 }
 
-/// Reads either kind of file into its canonical compiled form.
+/// Reads either kind of file into its canonical compiled form, telling them apart by their
+/// content: a compiled network is a JSON object; anything else is read as source.
 fn compiled(path: &Path) -> Option<Compiled> {
-    let is_json = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    if is_json {
-        let text = match std::fs::read_to_string(path) {
-            Ok(t) => t,
-            Err(e) => {
-                eprintln!("{}: cannot read: {e}", path.display());
-                return None;
-            }
-        };
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("{}: cannot read: {e}", path.display());
+            return None;
+        }
+    };
+    let start = text.trim_start();
+    if start.starts_with('{') {
         return match Compiled::from_json(&text) {
             Ok(c) => Some(c),
             Err(e) => {
@@ -35,6 +34,14 @@ fn compiled(path: &Path) -> Option<Compiled> {
                 None
             }
         };
+    }
+    if start.starts_with("# spinal-compiled/") {
+        // The text form rounds values for people and cannot be read back exactly.
+        eprintln!(
+            "{}: the text form of `spinal compile` is for reading, not for reading back; diff the source, or a `spinal compile --format json` output",
+            path.display()
+        );
+        return None;
     }
     let front = Front::load(path);
     report_diagnostics(&front.diagnostics, &front.sources);

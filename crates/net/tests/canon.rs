@@ -129,6 +129,26 @@ fn one_conductance_changes_the_hash_and_the_diff_names_it() {
     );
 }
 
+/// A change past the twelve digits that a prefixed value shows is written in full, so that
+/// the old and new values never read the same.
+#[test]
+fn a_change_in_the_last_digits_is_written_in_full() {
+    let path = ok("twin_modules.snn");
+    let text = std::fs::read_to_string(&path).expect("readable");
+    let a = compiled_text(&path, &text);
+    let changed = text.replace(
+        "rg.b -> leg[R].a : exc { g_max = 0.6 uS }",
+        "rg.b -> leg[R].a : exc { g_max = 0.60000000000001 uS }",
+    );
+    assert_ne!(changed, text);
+    let d = diff(&a, &compiled_text(&path, &changed)).to_string();
+    let line = d.lines().next().expect("one change");
+    let (old, new) = line.split_once(" → ").expect("old → new");
+    let (old, new) = (old.rsplit(' ').nth(1), new.split(' ').next());
+    assert_ne!(old, new, "{d}");
+    assert!(d.ends_with(" S\n"), "{d}");
+}
+
 #[test]
 fn compiling_twice_gives_identical_bytes_and_json_round_trips() {
     for path in [ok("bindings.snn"), ok("twin_modules.snn")] {

@@ -93,7 +93,7 @@ impl Dim {
     }
 
     /// The SI unit symbol for this dimension: the named unit when there is one (`S`), else
-    /// the base-unit product (`kg·m/s`), `1` for a pure number.
+    /// the base-unit product (`kg·m/s`, `s^2·A/(kg·m)`), `1` for a pure number.
     #[must_use]
     pub fn si_symbol(self) -> String {
         if let Some(n) = self.named() {
@@ -115,10 +115,11 @@ impl Dim {
         } else {
             num.join("·")
         };
-        if den.is_empty() {
-            n
-        } else {
-            format!("{n}/{}", den.join("·"))
+        // `A·s^2/(kg·m)`: without the parentheses `/kg·m` reads as divided by kg, times m.
+        match den.len() {
+            0 => n,
+            1 => format!("{n}/{}", den[0]),
+            _ => format!("{n}/({})", den.join("·")),
         }
     }
 
@@ -630,7 +631,11 @@ mod tests {
         assert_eq!(Dim::DIMENSIONLESS.describe(), "a dimensionless number");
         assert_eq!(
             Dim::CURRENT.div(Dim::FORCE).describe(),
-            "a quantity in s^2·A/kg·m"
+            "a quantity in s^2·A/(kg·m)"
+        );
+        assert_eq!(
+            Dim::VOLTAGE.div(Dim::CURRENT.mul(Dim::FORCE)).si_symbol(),
+            "m/(s·A^2)"
         );
         assert_eq!(NamedDim::from_keyword("current"), Some(NamedDim::Current));
         assert_eq!(NamedDim::from_keyword("volts"), None);

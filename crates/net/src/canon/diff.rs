@@ -84,12 +84,15 @@ impl fmt::Display for Diff {
                     old,
                     new,
                     unit,
-                } => writeln!(
-                    f,
-                    "~ {what} {name}: {param} {} → {}",
-                    show(*old, unit),
-                    show(*new, unit)
-                )?,
+                } => {
+                    let (mut a, mut b) = (show(*old, unit), show(*new, unit));
+                    // Shown with a prefix, both are rounded to 12 digits; a change past
+                    // them is written in full, in SI, so the two never read the same.
+                    if a == b {
+                        (a, b) = (exact(*old, unit), exact(*new, unit));
+                    }
+                    writeln!(f, "~ {what} {name}: {param} {a} → {b}")?;
+                }
                 Change::Field {
                     what,
                     name,
@@ -102,6 +105,19 @@ impl fmt::Display for Diff {
             }
         }
         Ok(())
+    }
+}
+
+/// A value as the shortest text that reads back as it, with its SI unit.
+fn exact(v: f64, unit: &str) -> String {
+    let si = spinal_syntax::units::parse_unit(unit)
+        .ok()
+        .filter(|u| u.factor == 1.0)
+        .map(|u| u.dim.si_symbol());
+    match si {
+        Some(u) if !u.is_empty() && u != "1" => format!("{v} {u}"),
+        _ if unit.is_empty() => format!("{v}"),
+        _ => format!("{v} {unit}"),
     }
 }
 
