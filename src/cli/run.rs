@@ -249,7 +249,11 @@ fn run_inner(a: &Args) -> Result<u8, String> {
     };
     let out = lp
         .run(&opts, &mut |t| bar.set_position(t.floor() as u64))
-        .map_err(|e| format!("{}: {e}", a.file.display()))?;
+        .map_err(|e| match (&e, &a.body) {
+            // The body, not the network, is what to look at.
+            (crate::sim::SimError::BodyDiverged(_), Some(b)) => format!("{}: {e}", b.display()),
+            _ => format!("{}: {e}", a.file.display()),
+        })?;
     bar.finish_and_clear();
 
     let (mut summary, _metrics) = Summary::new(

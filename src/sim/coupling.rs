@@ -140,6 +140,9 @@ pub enum SimError {
     },
     /// The network diverged.
     Diverged(Divergence),
+    /// The body's state stopped being numbers (a muscle tension or the pelvis), at this
+    /// simulated time, s: a body description far outside the scales it was made for.
+    BodyDiverged(f64),
 }
 
 impl fmt::Display for SimError {
@@ -159,6 +162,10 @@ impl fmt::Display for SimError {
                 net_dt * 1e3
             ),
             SimError::Diverged(d) => write!(f, "the network diverged: {d}"),
+            SimError::BodyDiverged(t) => write!(
+                f,
+                "the body's physics diverged at t = {t:.3} s (a muscle tension or the pelvis state is not a finite number); no output written: check the scales of the body description"
+            ),
         }
     }
 }
@@ -341,7 +348,8 @@ impl ClosedLoop {
     /// One physics step of the exchange.
     ///
     /// # Errors
-    /// [`SimError::Diverged`] when the network diverges.
+    /// [`SimError::Diverged`] when the network diverges, [`SimError::BodyDiverged`] when
+    /// the body does.
     pub fn step(&mut self) -> Result<(), SimError> {
         exchange(
             &mut self.kernel,
@@ -352,14 +360,19 @@ impl ClosedLoop {
             &mut self.acc,
             |_| {},
         )
-        .map_err(SimError::Diverged)
+        .map_err(SimError::Diverged)?;
+        if self.body.diverged() {
+            return Err(SimError::BodyDiverged(self.body.time()));
+        }
+        Ok(())
     }
 
     /// Runs for `opts.duration` or until the body falls, recording as asked. `progress` is
     /// called about every simulated second with the simulated time.
     ///
     /// # Errors
-    /// [`SimError::Diverged`] when the network diverges.
+    /// [`SimError::Diverged`] when the network diverges, [`SimError::BodyDiverged`] when
+    /// the body does.
     pub fn run(
         &mut self,
         opts: &RunOptions,
@@ -403,6 +416,9 @@ impl ClosedLoop {
                 },
             )
             .map_err(SimError::Diverged)?;
+            if self.body.diverged() {
+                return Err(SimError::BodyDiverged(self.body.time()));
+            }
             contacts.push(self.body.time(), &self.body);
             let falls_now = fell_at.is_none() && self.body.fallen();
             if k % record_every == 0 || falls_now || k == total {

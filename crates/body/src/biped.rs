@@ -816,6 +816,15 @@ impl Biped {
         t
     }
 
+    /// Whether the state has stopped being numbers: a pelvis coordinate or velocity, or a
+    /// muscle tension, is NaN or infinite. rapier goes on stepping such a body (a NaN force
+    /// can even leave the pose finite), so the caller must look.
+    pub fn diverged(&self) -> bool {
+        let (x, y, pitch, vx) = self.pelvis();
+        ![x, y, pitch, vx].iter().all(|v| v.is_finite())
+            || !self.muscles.iter().all(|m| m.model.tension().is_finite())
+    }
+
     /// Total force of the terrain on the body during the last step, `[x, y]`, N.
     pub fn ground_force(&self) -> [f64; 2] {
         self.ground_force
@@ -1057,6 +1066,16 @@ mod tests {
             }
         }
         out
+    }
+
+    #[test]
+    fn a_state_that_is_not_numbers_is_reported() {
+        let mut b = Biped::new(&BodyConfig::default(), &Terrain::flat()).expect("biped");
+        b.step();
+        assert!(!b.diverged());
+        let pelvis = b.pelvis;
+        b.bodies[pelvis].set_linvel(V2::new(Real::NAN, 0.0), true);
+        assert!(b.diverged());
     }
 
     #[test]

@@ -331,6 +331,15 @@ impl Default for BodyConfig {
     }
 }
 
+/// The largest size of a body part or a muscle attachment, m.
+const MAX_LENGTH_M: f64 = 10.0;
+/// The largest mass of a body part, kg.
+const MAX_MASS_KG: f64 = 10_000.0;
+/// The fastest launch, m/s.
+const MAX_SPEED: f64 = 20.0;
+/// The strongest gravity, m/s^2.
+const MAX_GRAVITY: f64 = 100.0;
+
 fn check_pos(field: &str, v: f64) -> Result<(), BodyError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -544,7 +553,71 @@ impl BodyConfig {
             check_finite(&format!("{pre}.stimulus.steepness"), m.stimulus.steepness)?;
             check_finite(&format!("{pre}.stimulus.offset"), m.stimulus.offset)?;
         }
-        Ok(())
+        self.check_scales()
+    }
+
+    /// Sizes, masses and speeds within the scales a single-precision physics engine can
+    /// step: a 1e30 m segment passes every sign check above, then its squared length
+    /// overflows `f32` and the first step is NaN.
+    fn check_scales(&self) -> Result<(), BodyError> {
+        let (p, f, l) = (&self.pelvis, &self.foot, &self.launch);
+        let mut lengths = vec![
+            ("pelvis.width".to_owned(), p.width),
+            ("pelvis.height".to_owned(), p.height),
+            ("pelvis.hip_above_bottom".to_owned(), p.hip_above_bottom),
+            ("pelvis.com_above_hip".to_owned(), p.com_above_hip),
+            ("foot.length".to_owned(), f.length),
+            ("foot.heel_length".to_owned(), f.heel_length),
+            ("foot.height".to_owned(), f.height),
+            ("foot.ankle_height".to_owned(), f.ankle_height),
+            ("foot.ankle_forward".to_owned(), f.ankle_forward),
+            ("foot.spring_lever".to_owned(), f.spring_lever),
+            ("launch.clearance".to_owned(), l.clearance),
+        ];
+        let mut masses = vec![
+            ("pelvis.mass".to_owned(), p.mass),
+            ("foot.heel_mass".to_owned(), f.heel_mass),
+            ("foot.toe_mass".to_owned(), f.toe_mass),
+        ];
+        for (name, seg) in [("thigh", &self.thigh), ("shank", &self.shank)] {
+            lengths.push((format!("{name}.length"), seg.length));
+            lengths.push((format!("{name}.width"), seg.width));
+            masses.push((format!("{name}.mass"), seg.mass));
+        }
+        for (name, m) in crate::MUSCLE_KINDS.iter().zip(self.muscles.in_order()) {
+            lengths.push((format!("muscles.{name}.rest_length"), m.rest_length));
+            lengths.push((format!("muscles.{name}.l_width"), m.l_width));
+            for (i, a) in m.path.iter().enumerate() {
+                lengths.push((format!("muscles.{name}.path[{i}].at"), a.at[0]));
+                lengths.push((format!("muscles.{name}.path[{i}].at"), a.at[1]));
+            }
+        }
+        let within = |field: &str, v: f64, max: f64, unit: &str| {
+            if v.abs() <= max {
+                Ok(())
+            } else {
+                Err(invalid(
+                    field,
+                    format!(
+                        "{} {unit} is beyond the {max} {unit} this body can be simulated at",
+                        crate::terrain::Num(v)
+                    ),
+                ))
+            }
+        };
+        for (field, v) in &lengths {
+            within(field, *v, MAX_LENGTH_M, "m")?;
+        }
+        for (field, v) in &masses {
+            within(field, *v, MAX_MASS_KG, "kg")?;
+        }
+        within(
+            "launch.forward_velocity",
+            l.forward_velocity,
+            MAX_SPEED,
+            "m/s",
+        )?;
+        within("sim.gravity", self.sim.gravity, MAX_GRAVITY, "m/s^2")
     }
 
     /// Total mass, kg.

@@ -29,7 +29,7 @@ pub(crate) const MAX_DISTANCE: f64 = 10_000.0;
 pub(crate) const MIN_OBSTACLE_HEIGHT: f64 = 0.001;
 
 /// A number as a person would write it: `1e300`, not three hundred digits.
-struct Num(f64);
+pub(crate) struct Num(pub(crate) f64);
 
 impl fmt::Display for Num {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

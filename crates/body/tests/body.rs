@@ -245,6 +245,22 @@ fn bad_body_files_name_the_field() {
             good.replace("knee_deg = 5.0", "knee_deg = 170.0"),
             "launch.left.knee_deg",
         ),
+        // Sizes a single-precision engine cannot step (the first step was NaN).
+        (
+            good.replacen("length = 0.42", "length = 1e30", 1),
+            "thigh.length`: 1e30 m is beyond the 10 m",
+        ),
+        (
+            good.replace("forward_velocity = 1.2", "forward_velocity = 1e308"),
+            "launch.forward_velocity`: 1e308 m/s",
+        ),
+        (
+            good.replace(
+                "segment = \"shank\", at = [-0.03, -0.08]",
+                "segment = \"shank\", at = [-0.03, -1e30]",
+            ),
+            "muscles.knee_flexor.path[1].at",
+        ),
     ];
     for (text, field) in cases {
         let e = BodyConfig::from_toml_str(&text).unwrap_err();
