@@ -1,5 +1,6 @@
 //! `spinal graph FILE [--format dot|svg] [-o OUT]`: the network as a graph. SVG is laid out
-//! by Graphviz's `dot` program (Debian package `graphviz`) when it is installed.
+//! by Graphviz's `dot` program (Debian package `graphviz`) when it is installed, else by the
+//! built-in layout.
 
 use super::{emit, report_diagnostics};
 use crate::Front;
@@ -37,7 +38,11 @@ pub(crate) fn run(args: &Args) -> u8 {
     let text = match args.format {
         Format::Dot => dot,
         Format::Svg => match spinal_net::dot_to_svg(&dot) {
-            Ok(svg) => svg,
+            Ok((svg, spinal_net::Layout::Graphviz)) => svg,
+            Ok((svg, spinal_net::Layout::Builtin)) => {
+                eprintln!("note: Graphviz `dot` is not installed: laid out by the built-in layout, without the module boxes (Debian: `apt-get install graphviz` for those)");
+                svg
+            }
             Err(e) => {
                 eprintln!("error: {e}");
                 return 1;

@@ -168,12 +168,55 @@ pub fn to_dot(checked: &CheckedNetwork) -> String {
     render(checked.network())
 }
 
-/// Renders DOT text to SVG with Graphviz's `dot` program.
+/// How [`dot_to_svg`] laid the graph out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layout {
+    /// Graphviz's `dot` program.
+    Graphviz,
+    /// The built-in layered layout (the `layout-rs` crate), when Graphviz is not installed:
+    /// the same nodes and edges, without the module boxes.
+    Builtin,
+}
+
+/// Renders DOT text to SVG with Graphviz's `dot` program when it is installed, else with
+/// the built-in layout, so that `--format svg` works on a machine without Graphviz.
 ///
 /// # Errors
-/// When `dot` is not installed (install Graphviz, e.g. `apt-get install graphviz`), or it
-/// fails.
-pub fn dot_to_svg(dot: &str) -> Result<String, String> {
+/// When `dot` is installed but fails, or the built-in layout cannot read the text.
+pub fn dot_to_svg(dot: &str) -> Result<(String, Layout), String> {
+    match graphviz_svg(dot) {
+        Err(Missing::NotInstalled) => builtin_svg(dot).map(|s| (s, Layout::Builtin)),
+        Err(Missing::Failed(e)) => Err(e),
+        Ok(s) => Ok((s, Layout::Graphviz)),
+    }
+}
+
+/// The built-in layout of DOT text as SVG (deterministic: the same text gives the same
+/// bytes on every machine).
+///
+/// # Errors
+/// When the text is not DOT that the layout reads.
+pub fn builtin_svg(dot: &str) -> Result<String, String> {
+    use layout::backends::svg::SVGWriter;
+    use layout::gv::{DotParser, GraphBuilder};
+    let graph = DotParser::new(dot)
+        .process()
+        .map_err(|e| format!("the built-in layout cannot read the graph: {e}"))?;
+    let mut builder = GraphBuilder::new();
+    builder.visit_graph(&graph);
+    let mut visual = builder.get();
+    let mut svg = SVGWriter::new();
+    visual.do_it(false, false, false, &mut svg);
+    Ok(svg.finalize())
+}
+
+enum Missing {
+    NotInstalled,
+    Failed(String),
+}
+
+/// Renders DOT text to SVG with Graphviz's `dot` program.
+fn graphviz_svg(dot: &str) -> Result<String, Missing> {
     use std::io::Write as _;
     use std::process::{Command, Stdio};
     let mut child = Command::new("dot")
@@ -182,20 +225,24 @@ pub fn dot_to_svg(dot: &str) -> Result<String, String> {
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .map_err(|e| format!("cannot run Graphviz `dot` ({e}); install Graphviz (Debian: `apt-get install graphviz`) or use `--format dot`"))?;
+        .map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound => Missing::NotInstalled,
+            _ => Missing::Failed(format!("cannot run Graphviz `dot`: {e}")),
+        })?;
+    let failed = |m: String| Missing::Failed(m);
     if let Some(mut stdin) = child.stdin.take() {
         stdin
             .write_all(dot.as_bytes())
-            .map_err(|e| format!("writing to `dot`: {e}"))?;
+            .map_err(|e| failed(format!("writing to `dot`: {e}")))?;
     }
     let out = child
         .wait_with_output()
-        .map_err(|e| format!("waiting for `dot`: {e}"))?;
+        .map_err(|e| failed(format!("waiting for `dot`: {e}")))?;
     if !out.status.success() {
-        return Err(format!(
+        return Err(failed(format!(
             "`dot` failed: {}",
             String::from_utf8_lossy(&out.stderr).trim()
-        ));
+        )));
     }
-    String::from_utf8(out.stdout).map_err(|_| "`dot` wrote invalid UTF-8".to_string())
+    String::from_utf8(out.stdout).map_err(|_| failed("`dot` wrote invalid UTF-8".to_string()))
 }

@@ -3,7 +3,8 @@
 mod common;
 
 use spinal_net::{
-    as_written, compile, compile_with, retune_source, to_dot, written_factors, TuneError,
+    as_written, builtin_svg, compile, compile_with, retune_source, to_dot, written_factors,
+    TuneError,
 };
 use std::path::PathBuf;
 
@@ -165,6 +166,27 @@ fn as_written_is_what_a_retuned_file_reads_back() {
             .collect();
         assert_eq!(twice, written);
     }
+}
+
+/// Without Graphviz, the graph is laid out by the built-in layout: every neuron, sensor and
+/// muscle is drawn, and the same network gives the same bytes.
+#[test]
+fn the_builtin_layout_draws_every_node_the_same_way_twice() {
+    let path = common::repo().join("networks/biped.snn");
+    let out = common::run(&path);
+    let dot = to_dot(out.checked.as_ref().expect("checks"));
+    let svg = builtin_svg(&dot).expect("lays out");
+    assert!(svg.contains("<svg") && svg.trim_end().ends_with("</svg>"));
+    for name in [
+        "rg[L]",
+        "hip[R].flx_mn",
+        "heel_contact[L]",
+        "ankle_dorsiflexor[R]",
+    ] {
+        assert!(svg.contains(&format!(">{name}<")), "{name} is not drawn");
+    }
+    assert_eq!(svg, builtin_svg(&dot).expect("lays out"));
+    assert!(builtin_svg("digraph { a -> }").is_err());
 }
 
 #[test]
