@@ -376,6 +376,8 @@ fn run_writes_summary_and_trace_with_the_contract_fields() {
         "pelvis_pitch_deg",
         "joint_angle_correlation",
         "joint_angle_rms_deg",
+        "grf_peak_bw",
+        "grf_correlation",
         "realtime_factor",
         "terrain",
         "seed",

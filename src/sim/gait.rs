@@ -49,8 +49,13 @@ pub(crate) struct ContactLog {
     swung: [bool; 2],
     /// When the whole foot last went below the off threshold, while it stays there.
     lifted_at: [Option<f64>; 2],
+    /// Body weight, N: the unit of the ground reaction force metrics.
+    weight: f64,
     /// Heel-strike times per leg, s.
     pub(crate) strikes: [Vec<f64>; 2],
+    /// Per leg and heel strike, the largest force of that foot (heel and toe) from the strike
+    /// to the next, N, at the full physics rate (the trace's samples miss most impacts).
+    peaks: [Vec<f64>; 2],
     /// Stance intervals per leg `[on, off)`, s; an open one has `off = +∞` until it closes.
     pub(crate) stance: [Vec<(f64, f64)>; 2],
 }
@@ -67,7 +72,9 @@ impl ContactLog {
             foot_down: [false; 2],
             swung: [false; 2],
             lifted_at: [None; 2],
+            weight: body_weight,
             strikes: [Vec::new(), Vec::new()],
+            peaks: [Vec::new(), Vec::new()],
             stance: [Vec::new(), Vec::new()],
         }
     }
@@ -93,10 +100,14 @@ impl ContactLog {
                 .unwrap_or(f64::NEG_INFINITY);
             if self.swung[leg] && t - last >= MIN_STRIKE_INTERVAL {
                 self.strikes[leg].push(t);
+                self.peaks[leg].push(0.0);
                 self.swung[leg] = false;
             }
         }
         let f = heel + toe;
+        if let Some(peak) = self.peaks[leg].last_mut() {
+            *peak = peak.max(f);
+        }
         if f < self.off {
             let since = *self.lifted_at[leg].get_or_insert(t);
             if t - since >= MIN_SWING {
@@ -235,6 +246,12 @@ pub struct GaitMetrics {
     pub correlation: Option<[f64; 3]>,
     /// RMS difference from the reference, hip, knee, ankle, degrees.
     pub rms_deg: Option<[f64; 3]>,
+    /// Mean over strides of the foot's largest ground reaction force (heel and toe), in
+    /// body weights: the heel-strike impact (a human's is 1.1–1.3).
+    pub grf_peak_bw: Option<f64>,
+    /// Correlation of the mean ground reaction force over the cycle with the reference's
+    /// vertical force, when the reference has one.
+    pub grf_correlation: Option<f64>,
     /// Mean over strides of the swing clearance, m.
     pub swing_clearance_m: Option<f64>,
     /// The lowest swing clearance of any stride, m.
@@ -314,6 +331,9 @@ pub(crate) fn metrics(
     let mut knee_phases = Vec::new();
     let mut clearances = Vec::new();
     let mut sums = [vec![0.0; 101], vec![0.0; 101], vec![0.0; 101]];
+    let mut grf_sum = vec![0.0; 101];
+    let mut grf_peaks = Vec::new();
+    let weight = contacts.weight;
     let end = trace.time.last().copied().unwrap_or(0.0);
     for leg in 0..2 {
         let s = &contacts.strikes[leg];
@@ -340,6 +360,14 @@ pub(crate) fn metrics(
             if let Some(c) = swing_clearance(contacts, trace, leg, a, b) {
                 clearances.push(c);
             }
+            if let Some(k) = s.iter().position(|&x| x == a) {
+                grf_peaks.push(contacts.peaks[leg][k] / weight);
+            }
+            for (q, slot) in grf_sum.iter_mut().enumerate() {
+                let t = a + p * q as f64 / 100.0;
+                let f = |i: usize| trace.contacts[i][leg][0] + trace.contacts[i][leg][1];
+                *slot += interp(&trace.time, f, t) / weight;
+            }
             for (j, sum) in sums.iter_mut().enumerate() {
                 for (q, slot) in sum.iter_mut().enumerate() {
                     let t = a + p * q as f64 / 100.0;
@@ -362,6 +390,7 @@ pub(crate) fn metrics(
     m.knee_peak_flexion_phase = mean(&knee_phases);
     m.swing_clearance_m = mean(&clearances);
     m.min_swing_clearance_m = clearances.iter().copied().reduce(f64::min);
+    m.grf_peak_bw = if weight > 0.0 { mean(&grf_peaks) } else { None };
     if m.strides > 0 {
         let n = m.strides as f64;
         let cyc = sums.map(|s| s.iter().map(|v| v / n).collect::<Vec<f64>>());
@@ -369,6 +398,10 @@ pub(crate) fn metrics(
             let refs = [&r.hip, &r.knee, &r.ankle];
             m.correlation = Some([0, 1, 2].map(|j| pearson(&cyc[j], refs[j])));
             m.rms_deg = Some([0, 1, 2].map(|j| rms(&cyc[j], refs[j])));
+            if let Some(v) = &r.cycle.vgrf {
+                let grf: Vec<f64> = grf_sum.iter().map(|g| g / n).collect();
+                m.grf_correlation = Some(pearson(&grf, &v.mean));
+            }
         }
         m.mean_cycle_deg = Some(cyc);
     }
@@ -390,7 +423,9 @@ mod tests {
             foot_down: [false; 2],
             swung: [false; 2],
             lifted_at: [None; 2],
+            weight: 500.0,
             strikes: [Vec::new(), Vec::new()],
+            peaks: [Vec::new(), Vec::new()],
             stance: [Vec::new(), Vec::new()],
         }
     }
@@ -459,6 +494,20 @@ mod tests {
         );
         assert!((min - 0.015).abs() < 1e-6, "{min}");
         assert!((0.015..0.02).contains(&mean), "{mean}");
+        // Heel and toe both loaded (300 N each) from 0.2 to 0.4: 600 N on a 500 N body.
+        assert!(
+            (m.grf_peak_bw.unwrap() - 1.2).abs() < 1e-9,
+            "{:?}",
+            m.grf_peak_bw
+        );
+        assert!(m.grf_correlation.is_none());
+    }
+
+    /// The synthetic foot's force over its cycle, body weights: heel 0–0.4, toe 0.2–0.6.
+    fn step_grf(ph: f64) -> f64 {
+        let heel = if ph < 0.4 { 300.0 } else { 0.0 };
+        let toe = if (0.2..0.6).contains(&ph) { 300.0 } else { 0.0 };
+        (heel + toe) / 500.0
     }
 
     #[test]
@@ -479,9 +528,18 @@ mod tests {
             hip,
             knee: (0..101).map(|q| -tent(q)).collect(),
             ankle: vec![0.0; 101],
-            cycle: GaitCycle::default(),
+            cycle: GaitCycle {
+                vgrf: Some(crate::report::Band {
+                    mean: (0..101).map(|q| step_grf(q as f64 / 100.0)).collect(),
+                    ..crate::report::Band::default()
+                }),
+                ..GaitCycle::default()
+            },
         };
         let m = metrics(&c, &tr, Some(&r));
+        // The synthetic feet load as the reference force does, less the steps' edges.
+        let g = m.grf_correlation.expect("the reference has a force");
+        assert!(g > 0.97, "{g}");
         let corr = m.correlation.unwrap();
         assert!(corr[0] > 0.999, "{corr:?}");
         assert!(corr[1] < -0.999, "{corr:?}");

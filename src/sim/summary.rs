@@ -91,6 +91,12 @@ pub struct Summary {
     pub joint_angle_correlation: Option<Joints>,
     /// RMS difference from the human reference, degrees.
     pub joint_angle_rms_deg: Option<Joints>,
+    /// Mean over strides of each foot's largest ground reaction force, body weights: the
+    /// heel-strike impact (a human's is about 1.1–1.3).
+    pub grf_peak_bw: Option<f64>,
+    /// Correlation of the feet's mean ground reaction force over the cycle with the human
+    /// reference's vertical force (`null` when the reference has none).
+    pub grf_correlation: Option<f64>,
     /// Simulated seconds per wall-clock second.
     pub realtime_factor: f64,
     /// Wall-clock time of the loop, s.
@@ -158,6 +164,8 @@ impl Summary {
             pelvis_pitch_deg: Extent::of(out.trace.pelvis.iter().map(|p| p[2].to_degrees())),
             joint_angle_correlation: m.correlation.map(Joints::from),
             joint_angle_rms_deg: m.rms_deg.map(Joints::from),
+            grf_peak_bw: m.grf_peak_bw,
+            grf_correlation: m.grf_correlation,
             realtime_factor: if out.wall_s > 0.0 {
                 out.walked_s / out.wall_s
             } else {
