@@ -1037,19 +1037,23 @@ impl<'t> Builder<'t> {
     }
 
     fn path(&mut self, p: Pair<'_, Rule>) -> Path {
-        let span = self.span(&p);
+        let mut span = self.span(&p);
         let mut segments = Vec::new();
         for seg in p.into_inner() {
-            let sspan = self.span(&seg);
+            let mut sspan = self.span(&seg);
             let mut name = None;
             let mut index = None;
             for q in seg.into_inner() {
+                // pest's implicit whitespace after the name (looking for an index) belongs
+                // to the segment's pair: the segment ends where its last part does.
+                sspan.end = q.as_span().end() as u32;
                 match q.as_rule() {
                     Rule::ident => name = Some(self.ident(q)),
                     Rule::index => index = self.index(q),
                     _ => {}
                 }
             }
+            span.end = sspan.end;
             segments.push(Segment {
                 name: name.unwrap_or_else(|| Ident::new("", sspan)),
                 index,
