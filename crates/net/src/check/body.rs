@@ -123,26 +123,50 @@ pub(super) fn check(net: &Network, e: &mut Emitter<'_>) {
             .iter()
             .filter(|(m, _)| !drivers.contains_key(m.as_str()))
             .collect();
-        for (m, span) in undriven {
-            let anchor = span
-                .or(net.body_span)
-                .or_else(|| net.motors().first().map(|b| b.span));
-            let Some(anchor) = anchor else { continue };
-            let mut d = Diagnostic::new(
-                Code::MUSCLE_UNDRIVEN,
-                anchor,
-                format!("no motoneuron drives muscle `{m}`"),
-            )
-            .with_help(format!("add `motor NEURON -> {m}`"));
-            d = if span.is_some() {
-                d.with_label("declared here")
-            } else if net.body_span.is_some() {
-                d.with_label("the biped has this muscle")
+        // A muscle declared in an interface is named where it was declared; the biped's
+        // own muscles have no declaration, so those undriven are one diagnostic, not one
+        // each (a network that binds two muscles would otherwise get ten errors).
+        let (declared, builtin): (Vec<_>, Vec<_>) =
+            undriven.into_iter().partition(|(_, span)| span.is_some());
+        for (m, span) in declared {
+            let Some(anchor) = *span else { continue };
+            e.plain(
+                Diagnostic::new(
+                    Code::MUSCLE_UNDRIVEN,
+                    anchor,
+                    format!("no motoneuron drives muscle `{m}`"),
+                )
+                .with_label("declared here")
+                .with_help(format!("add `motor NEURON -> {m}`")),
+            );
+        }
+        let anchor = net
+            .body_span
+            .or_else(|| net.motors().first().map(|b| b.span));
+        if let (Some(anchor), false) = (anchor, builtin.is_empty()) {
+            let names: Vec<&str> = builtin.iter().map(|(m, _)| m.as_str()).collect();
+            let (message, help) = match names.as_slice() {
+                [one] => (
+                    format!("no motoneuron drives muscle `{one}`"),
+                    format!("add `motor NEURON -> {one}`"),
+                ),
+                many => (
+                    format!(
+                        "no motoneuron drives {} of the biped's {} muscles: {}",
+                        many.len(),
+                        muscles.len(),
+                        many.join(", ")
+                    ),
+                    "add a `motor NEURON -> MUSCLE` line for each".to_string(),
+                ),
+            };
+            let d = Diagnostic::new(Code::MUSCLE_UNDRIVEN, anchor, message).with_help(help);
+            e.plain(if net.body_span.is_some() {
+                d.with_label("the biped has these muscles")
             } else {
                 d.with_label("the network drives the biped's muscles here")
                     .with_note("the biped body is the default")
-            };
-            e.plain(d);
+            });
         }
     }
     if let Body::Interface { sensors, .. } = net.body() {
