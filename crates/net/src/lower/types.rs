@@ -119,9 +119,14 @@ impl<'a> Lowerer<'a> {
                     format!("unknown neuron parameter `{}`", name.name),
                 )
                 .with_label(format!("not a parameter of a {} neuron", model.name()));
-                if let Some(s) = suggest(&name.name, neuron_param_names(model)) {
-                    d = d.with_help(format!("did you mean `{s}`?"));
-                }
+                d = match suggest(&name.name, neuron_param_names(model)) {
+                    Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                    None => d.with_help(format!(
+                        "a {} neuron's parameters are {}",
+                        model.name(),
+                        neuron_param_names(model).collect::<Vec<_>>().join(", ")
+                    )),
+                };
                 self.diag(d);
                 None
             }
