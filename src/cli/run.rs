@@ -364,7 +364,8 @@ fn write_report(
         .collect();
     let stick = fig3a(&tr.poses, out.heel_strikes()[1], body, terrain, reference);
     let over = fig5(&tr.poses, terrain);
-    let anim = (!tr.poses.is_empty()).then(|| spinal_body::animation_svg(&tr.poses, terrain));
+    let anim =
+        (!tr.poses.is_empty()).then(|| spinal_body::animation_svg(animated(&tr.poses), terrain));
     let title = format!("{} on {}", a.file.display(), terrain);
     let data = RunData {
         title: &title,
@@ -544,6 +545,16 @@ fn fig5(poses: &[Pose], terrain: &Terrain) -> Option<String> {
     }]))
 }
 
+/// The longest stretch the report animates, s: its size grows with the frames (about 14 kB
+/// a simulated second), and a long run's last minute shows how it ends.
+const ANIMATION_S: f64 = 60.0;
+
+/// The poses of the last [`ANIMATION_S`] seconds.
+fn animated(poses: &[Pose]) -> &[Pose] {
+    let end = poses.last().map_or(0.0, |p| p.time);
+    &poses[poses.partition_point(|p| p.time < end - ANIMATION_S)..]
+}
+
 /// Frames in a row of Fig. 3a.
 const FIG3A_FRAMES: usize = 8;
 
@@ -609,4 +620,27 @@ fn fig3a(
         });
     }
     Some(frame_strips_svg(&strips))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pose(time: f64) -> Pose {
+        let body = BodyConfig::default();
+        let mut p = posture(&body, body.launch.left, body.launch.right).expect("pose");
+        p.time = time;
+        p
+    }
+
+    #[test]
+    fn the_animation_is_the_last_minute_of_a_long_run() {
+        let long: Vec<Pose> = (0..=1500).map(|i| pose(f64::from(i) * 0.1)).collect();
+        let a = animated(&long);
+        assert!((a[0].time - 90.0).abs() < 1e-9, "{}", a[0].time);
+        assert_eq!(a.last().map(|p| p.time), long.last().map(|p| p.time));
+        let short: Vec<Pose> = (0..100).map(|i| pose(f64::from(i) * 0.1)).collect();
+        assert_eq!(animated(&short).len(), short.len());
+        assert!(animated(&[]).is_empty());
+    }
 }
