@@ -728,3 +728,52 @@ fn a_named_gait_reference_that_cannot_be_read_is_an_error() {
         assert!(!Path::new(ck).exists(), "tune wrote a checkpoint");
     }
 }
+
+/// An output folder that cannot be made is reported before the work, not after it: a
+/// 3600 s run into it stops at once (it took a minute of simulation to fail before).
+#[test]
+fn an_unwritable_output_folder_is_refused_before_running() {
+    let dir = tmp();
+    let file = write(dir.path(), "plain.txt", "not a folder");
+    let under = format!("{file}/out");
+    for args in [
+        vec![
+            "run",
+            "networks/biped.snn",
+            "--duration",
+            "3600",
+            "--quiet",
+            "--out",
+            &under,
+        ],
+        vec![
+            "sim",
+            "networks/biped.snn",
+            "--duration",
+            "3600",
+            "--out",
+            &under,
+        ],
+        vec![
+            "tune",
+            "networks/biped.snn",
+            "--generations",
+            "50",
+            "--quiet",
+            "--checkpoint",
+            &under,
+        ],
+    ] {
+        let out = spinal(&args);
+        assert_eq!(code(&out), 1, "{args:?}: {}", stderr(&out));
+        assert!(
+            stderr(&out).contains("plain.txt"),
+            "{args:?}: {}",
+            stderr(&out)
+        );
+    }
+    assert_eq!(
+        std::fs::read_to_string(&file).expect("kept"),
+        "not a folder"
+    );
+}

@@ -9,10 +9,7 @@ use std::path::Path;
 /// # Errors
 /// The I/O error, with the path in its message.
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    let dir = parent_dir(path);
     if dir.is_file() {
         return Err(format!("{}: is a file, not a folder", dir.display()));
     }
@@ -32,6 +29,29 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
     tmp.persist(path)
         .map_err(|e| format!("{}: cannot write: {}", path.display(), e.error))?;
     Ok(())
+}
+
+/// Checks before a long computation that its outputs can be written into `dir`: creates
+/// the folder if needed and makes (and removes) a temporary file in it, so that a run does
+/// not simulate for minutes to fail at its first write.
+pub(crate) fn check_writable_dir(dir: &Path) -> Result<(), String> {
+    if dir.is_file() {
+        return Err(format!("{}: is a file, not a folder", dir.display()));
+    }
+    std::fs::create_dir_all(dir)
+        .map_err(|e| format!("{}: cannot create directory: {e}", dir.display()))?;
+    tempfile::Builder::new()
+        .tempfile_in(dir)
+        .map(drop)
+        .map_err(|e| format!("{}: cannot write into it: {e}", dir.display()))
+}
+
+/// The folder that `path` (a file to be written) will be written into.
+pub(crate) fn parent_dir(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
 }
 
 /// The permissions of what replaces `path`: those of the file it replaces (`spinal fmt`

@@ -217,6 +217,7 @@ fn run_inner(a: &Args) -> Result<u8, String> {
     super::robustness::check_args(a.robustness, a.robustness_scale)?;
     let cut = cut_sensors(&a.cut)?;
     let reference = super::gait_reference(a.gait_reference.as_deref())?;
+    super::check_writable_dir(&a.out)?;
     let cut_note = (!cut.is_empty()).then(|| {
         let names: Vec<String> = cut.iter().map(|s| s.name()).collect();
         format!("afferents cut (deliver 0): {}", names.join(", "))

@@ -115,6 +115,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         }
     }
 
+    super::check_writable_dir(&a.out)?;
     let steps = ((duration / dt).round() as u64).max(1);
     let values = (steps / sample_every + 1).saturating_mul(recorded.len() as u64);
     if values > MAX_VOLTAGE_VALUES {

@@ -283,6 +283,14 @@ fn run_inner(a: &Args) -> Result<(), String> {
     };
     let paths: Vec<String> = tun.iter().map(|t| t.path.clone()).collect();
     let hash = p.canon.hash.clone();
+    let out_path = a
+        .output
+        .clone()
+        .unwrap_or_else(|| a.file.with_extension("tuned.snn"));
+    // Both are written only after generations of rollouts: their folders must take them.
+    for path in [&a.checkpoint, &out_path] {
+        crate::cli::check_writable_dir(crate::cli::parent_dir(path))?;
+    }
 
     let (mut es, mut wall_before) = if a.resume {
         let ck = Checkpoint::read(&a.checkpoint)?;
@@ -450,10 +458,6 @@ fn run_inner(a: &Args) -> Result<(), String> {
         (best.x.clone(), best.cost)
     };
     let values = problem.si(&x);
-    let out_path = a
-        .output
-        .clone()
-        .unwrap_or_else(|| a.file.with_extension("tuned.snn"));
     write_tuned(
         &a.file,
         &out_path,
