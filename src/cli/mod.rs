@@ -16,7 +16,7 @@ mod run;
 mod sim;
 mod tune;
 
-pub(crate) use output::{check_writable_dir, emit, parent_dir, write_atomic};
+pub(crate) use output::{check_writable_dir, emit, parent_dir, write_atomic, write_atomic_with};
 
 /// spinal — compile and simulate declarative spiking neural controllers.
 #[derive(Debug, Parser)]

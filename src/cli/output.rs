@@ -1,7 +1,7 @@
 //! Atomic output: a file is written next to its destination and renamed over it, so an
 //! interrupted or failed run never leaves a half-written file behind.
 
-use std::io::Write as _;
+use std::io::Write;
 use std::path::Path;
 
 /// Writes `bytes` to `path` atomically (temporary file in the same directory, then rename).
@@ -9,6 +9,15 @@ use std::path::Path;
 /// # Errors
 /// The I/O error, with the path in its message.
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    write_atomic_with(path, |w| w.write_all(bytes))
+}
+
+/// [`write_atomic`] of what `fill` writes, through a buffer: for outputs too large to build
+/// in memory first.
+pub(crate) fn write_atomic_with(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), String> {
     let dir = parent_dir(path);
     if dir.is_file() {
         return Err(format!("{}: is a file, not a folder", dir.display()));
@@ -21,8 +30,12 @@ pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
     let mut tmp = builder
         .tempfile_in(dir)
         .map_err(|e| format!("{}: cannot create a temporary file: {e}", dir.display()))?;
-    tmp.write_all(bytes)
-        .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    {
+        let mut w = std::io::BufWriter::new(tmp.as_file_mut());
+        fill(&mut w)
+            .and_then(|()| w.flush())
+            .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    }
     tmp.as_file()
         .sync_all()
         .map_err(|e| format!("{}: cannot sync: {e}", path.display()))?;

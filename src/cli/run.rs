@@ -267,7 +267,7 @@ fn run_inner(a: &Args) -> Result<u8, String> {
     );
     summary.notes.extend(cut_note);
     let json = summary.to_json();
-    crate::cli::write_atomic(&a.out.join("trace.csv"), out.trace.to_csv().as_bytes())?;
+    crate::cli::write_atomic_with(&a.out.join("trace.csv"), |w| out.trace.write_csv(w))?;
     crate::cli::write_atomic(&a.out.join("summary.json"), json.as_bytes())?;
 
     // The report: figures and page, from the trace.

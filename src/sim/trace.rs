@@ -41,7 +41,7 @@ impl Trace {
         }
     }
 
-    /// Column names of [`Trace::to_csv`].
+    /// Column names of [`Trace::write_csv`].
     #[must_use]
     pub fn csv_header(&self) -> Vec<String> {
         let mut h: Vec<String> = [
@@ -78,15 +78,19 @@ impl Trace {
         h
     }
 
-    /// The time series as CSV (header line, then one row per sample; shortest round-trip
-    /// decimal form of every number).
-    #[must_use]
-    pub fn to_csv(&self) -> String {
-        let mut out = String::new();
-        out.push_str(&self.csv_header().join(","));
-        out.push('\n');
+    /// Writes the time series as CSV to `w` (a header line, then one row per sample; the
+    /// shortest round-trip decimal form of every number), row by row, so that a long run's
+    /// trace (about 100 MB of text an hour) is never held in memory as text as well.
+    ///
+    /// # Errors
+    /// What `w` returns.
+    pub fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        writeln!(w, "{}", self.csv_header().join(","))?;
+        let mut row: Vec<f64> = Vec::new();
+        let mut line = String::new();
         for i in 0..self.time.len() {
-            let mut row: Vec<f64> = vec![self.time[i]];
+            row.clear();
+            row.push(self.time[i]);
             row.extend_from_slice(&self.pelvis[i]);
             for side in &self.joint_angles[i] {
                 row.extend_from_slice(side);
@@ -98,14 +102,16 @@ impl Trace {
             row.extend_from_slice(&self.tensions[i]);
             row.extend_from_slice(&self.activations[i]);
             row.extend_from_slice(&self.potentials[i]);
+            line.clear();
             for (k, v) in row.iter().enumerate() {
                 if k > 0 {
-                    out.push(',');
+                    line.push(',');
                 }
-                let _ = write!(out, "{v}");
+                let _ = write!(line, "{v}");
             }
-            out.push('\n');
+            line.push('\n');
+            w.write_all(line.as_bytes())?;
         }
-        out
+        Ok(())
     }
 }
