@@ -80,7 +80,7 @@ impl Trace {
 
     /// Writes the time series as CSV to `w` (a header line, then one row per sample; the
     /// shortest round-trip decimal form of every number), row by row, so that a long run's
-    /// trace (about 100 MB of text an hour) is never held in memory as text as well.
+    /// trace (about 360 MB of text an hour of simulated time) is never held in memory as text too.
     ///
     /// # Errors
     /// What `w` returns.
