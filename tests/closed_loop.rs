@@ -595,7 +595,7 @@ fn fig5_shows_the_walk_over_the_obstacle() {
         String::from_utf8_lossy(&out.stderr)
     );
     let svg = std::fs::read_to_string(dir.path().join("fig5.svg")).expect("fig5.svg");
-    assert!(svg.contains("over the obstacle: 45 mm high, 1.5 m ahead"));
+    assert!(svg.contains("over the obstacle: 45 mm high, 1.50 m ahead"));
     // The obstacle is drawn in some of the frames, not all: they start before it.
     let drawn = svg.matches(r##"fill="#a0825a""##).count();
     assert!(

@@ -504,7 +504,6 @@ fn entrainment(
     Ok(())
 }
 
-/// About eight evenly spaced poses for the stick-frame strip.
 /// Fig. 5a: eight frames of the walk over the first obstacle, from when the leading toe is
 /// half a metre short of it to when the trailing heel is 0.3 m past it (or the run's end).
 /// `None` on a terrain without obstacles, or when the walk ended before reaching one.
@@ -534,7 +533,7 @@ fn fig5(poses: &[Pose], terrain: &Terrain) -> Option<String> {
         .map(|k| poses[start + (end - start) * k / (FIG3A_FRAMES - 1)])
         .collect();
     let title = format!(
-        "over the obstacle: {:.0} mm high, {} m ahead",
+        "over the obstacle: {:.0} mm high, {:.2} m ahead",
         o.height * 1000.0,
         o.distance
     );
