@@ -220,13 +220,20 @@ impl<'r> Assembly<'r> {
         let whole = window.always
             || (window.start <= 0.0 && self.model.sim_end.is_some_and(|e| window.end >= e));
         if !whole {
+            // The neuron by its AnimatLab name: the report is read beside the project.
+            let into = self
+                .model
+                .neurons
+                .iter()
+                .find(|n| n.id == target)
+                .map_or_else(String::new, |n| format!(" into `{}`", n.name));
             self.report.push(
                 Disposition::Lost,
                 ItemKind::Stimulus,
                 name,
                 element(node),
                 format!(
-                    "{} nA current active only from {} s to {} s; spinal has no time-varying stimuli",
+                    "{} nA current{into} active only from {} s to {} s; spinal has no time-varying stimuli (where a pulse starts a half-center, a `V_init` above its partner's starts it the same way)",
                     fmt_num(current * 1e9),
                     fmt_num(window.start),
                     fmt_num(window.end)

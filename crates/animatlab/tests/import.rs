@@ -907,3 +907,61 @@ fn every_sample_reads_the_same_with_read_model_and_is_deterministic() {
         }
     }
 }
+
+/// The SimpleCPG project starts its half-center with a 0.1 s pulse into `Ext HC`, which
+/// spinal cannot import: the report names the pulse's neuron and says how to start the
+/// rhythm instead, and that advice works. As imported the two half-center neurons sit at
+/// one equilibrium; with `Ext HC` started 5 mV higher they alternate.
+#[test]
+fn simple_cpg_lost_start_pulse_is_reported_with_a_way_to_start_it() {
+    let Some(aproj) = sample("buckbaskin-animatlab_SimpleCPG.aproj") else {
+        return;
+    };
+    let imp = import_ok("SimpleCPG.aproj", &aproj);
+    let report = imp.report.render();
+    assert!(
+        report.contains("`CPG Start`: 0.1 nA current into `Ext HC` active only from 0 s to 0.1 s")
+            && report.contains("`V_init`"),
+        "{report}"
+    );
+    let checked = round_trip("simple_cpg", &imp);
+    let compiled = spinal_net::compile(&checked);
+    let idx = |name: &str| {
+        compiled
+            .neuron_names
+            .iter()
+            .position(|n| n == name)
+            .unwrap_or_else(|| panic!("no neuron {name}"))
+    };
+    let (ext, flx) = (idx("ext_hc"), idx("flx_hc"));
+    // Times that `ext_hc` and `flx_hc` swap which is higher, after the first second.
+    let swaps = |spec: &spinal_kernel::NetworkSpec| {
+        let mut k = spinal_kernel::Kernel::new(spec).expect("valid spec");
+        let steps = (10.0 / k.dt()).round() as usize;
+        let settle = (1.0 / k.dt()).round() as usize;
+        let (mut n, mut last) = (0, None);
+        for s in 0..steps {
+            k.step().expect("no divergence");
+            let d = k.voltage(spinal_kernel::NeuronId(ext as u32))
+                - k.voltage(spinal_kernel::NeuronId(flx as u32));
+            if s >= settle && d.abs() > 1e-3 {
+                let above = d > 0.0;
+                n += usize::from(last.is_some_and(|l| l != above));
+                last = Some(above);
+            }
+        }
+        n
+    };
+    assert_eq!(
+        swaps(&compiled.spec),
+        0,
+        "as imported, the half-center does not start"
+    );
+    let mut started = compiled.spec.clone();
+    started.neurons[ext].v_init += 0.005;
+    let n = swaps(&started);
+    assert!(
+        n >= 8,
+        "started 5 mV higher, it alternates: {n} swaps in 9 s"
+    );
+}
