@@ -614,3 +614,45 @@ fn fig5_shows_the_walk_over_the_obstacle() {
     );
     assert!(!flat.path().join("fig5.svg").exists());
 }
+
+/// The clock is read by the kernel, not the body: a biped network with a `sense time`
+/// pulse runs closed-loop, and the pulse reaches its neuron.
+#[test]
+fn a_network_that_reads_the_clock_runs_on_the_biped() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("networks/biped.snn")).unwrap()
+        + "sense time -> rg[R] : window(lo = 0 s, hi = 50 ms, gain = 30 nA)\n";
+    let file = dir.path().join("clocked.snn");
+    std::fs::write(&file, text).unwrap();
+    let out = spinal()
+        .args(["run", "--quiet", "--duration", "0.5", "--out"])
+        .arg(dir.path().join("out"))
+        .arg(&file)
+        .output()
+        .unwrap();
+    let code = out.status.code();
+    assert!(
+        code == Some(0) || code == Some(3),
+        "exit {code:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // The network alone, inputs at 0: the pulse adds spikes to rg[R] in its first 50 ms.
+    let spikes = |ck: &spinal_net::CompiledKernel| {
+        let (_, id) = probe(ck, "rg[R]");
+        let mut k = Kernel::new(&ck.spec).unwrap();
+        (0..500)
+            .filter(|_| {
+                k.step().unwrap();
+                k.spikes().contains(&id)
+            })
+            .count()
+    };
+    let (with, without) = (
+        spikes(&network(file.to_str().unwrap())),
+        spikes(&biped_network()),
+    );
+    assert!(
+        with > without,
+        "{with} spikes with the pulse, {without} without"
+    );
+}

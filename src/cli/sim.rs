@@ -207,11 +207,20 @@ fn parse_inputs(
             return Err(format!("--input {g}: expected NAME=VALUE"));
         };
         let (name, value) = (name.trim(), value.trim());
+        if name == spinal_net::CLOCK_SENSOR {
+            return Err(format!(
+                "--input {g}: `{name}` is the clock, the simulated time; it cannot be set"
+            ));
+        }
         let v: f64 = value
             .parse()
             .ok()
             .filter(|v: &f64| v.is_finite())
             .ok_or_else(|| format!("--input {g}: `{value}` is not a finite number"))?;
+        let known: Vec<&(String, InputId)> = known
+            .iter()
+            .filter(|(n, _)| n != spinal_net::CLOCK_SENSOR)
+            .collect();
         let ids: Vec<InputId> = known
             .iter()
             .filter(|(n, _)| n == name)

@@ -51,6 +51,10 @@ impl Wiring {
             transfers: vec![None; outputs.len()],
         };
         for (name, id) in inputs {
+            // The kernel reads its own clock.
+            if name == spinal_net::CLOCK_SENSOR {
+                continue;
+            }
             match SensorId::from_name(name) {
                 Some(s) => w.inputs.push((s, *id)),
                 None => unknown.push(format!("sensor `{name}`")),
@@ -516,6 +520,7 @@ mod tests {
             electrical: vec![],
             inputs: vec![InputSpec {
                 neuron: NeuronId(0),
+                source: spinal_kernel::InputSource::Caller,
                 transfer: Transfer::Linear {
                     gain: 1e-9,
                     offset: 0.0,

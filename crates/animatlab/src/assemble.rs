@@ -7,8 +7,8 @@ use roxmltree::Node;
 
 use crate::error::{ErrorKind, ImportError};
 use crate::model::{
-    Adapter, AdapterDir, BodyPart, Connection, Format, Model, Neuron, SynapseKind, SynapseType,
-    TonicStimulus,
+    Adapter, AdapterDir, BodyPart, Connection, Format, Model, Neuron, PulseStimulus, SynapseKind,
+    SynapseType, TonicStimulus,
 };
 use crate::read::element;
 use crate::report::{Disposition, ImportReport, ItemKind};
@@ -51,6 +51,7 @@ impl<'r> Assembly<'r> {
                 adapters: Vec::new(),
                 body_parts: Vec::new(),
                 stimuli: Vec::new(),
+                pulses: Vec::new(),
             },
             report,
             parts: BTreeMap::new(),
@@ -220,25 +221,29 @@ impl<'r> Assembly<'r> {
         let whole = window.always
             || (window.start <= 0.0 && self.model.sim_end.is_some_and(|e| window.end >= e));
         if !whole {
-            // The neuron by its AnimatLab name: the report is read beside the project.
-            let into = self
-                .model
-                .neurons
-                .iter()
-                .find(|n| n.id == target)
-                .map_or_else(String::new, |n| format!(" into `{}`", n.name));
-            self.report.push(
-                Disposition::Lost,
-                ItemKind::Stimulus,
+            if !(window.start.is_finite() && window.end.is_finite() && window.end > window.start) {
+                self.report.push(
+                    Disposition::Lost,
+                    ItemKind::Stimulus,
+                    name,
+                    element(node),
+                    format!(
+                        "current stimulus from {} s to {} s: it ends before it starts",
+                        fmt_num(window.start),
+                        fmt_num(window.end)
+                    ),
+                );
+                return Ok(());
+            }
+            self.model.pulses.push(PulseStimulus {
+                id,
                 name,
-                element(node),
-                format!(
-                    "{} nA current{into} active only from {} s to {} s; spinal has no time-varying stimuli (where a pulse starts a half-center, a `V_init` above its partner's starts it the same way)",
-                    fmt_num(current * 1e9),
-                    fmt_num(window.start),
-                    fmt_num(window.end)
-                ),
-            );
+                neuron: target,
+                current,
+                start: window.start,
+                end: window.end,
+                element: element(node),
+            });
             return Ok(());
         }
         self.model.stimuli.push(TonicStimulus {
@@ -283,6 +288,19 @@ impl<'r> Assembly<'r> {
                     "",
                     c.element.clone(),
                     "synapse of a disabled neuron",
+                );
+            }
+            !off
+        });
+        m.pulses.retain(|s| {
+            let off = disabled.contains(&s.neuron);
+            if off {
+                report.push(
+                    Disposition::Ignored,
+                    ItemKind::Stimulus,
+                    s.name.clone(),
+                    s.element.clone(),
+                    "stimulus into a disabled neuron",
                 );
             }
             !off

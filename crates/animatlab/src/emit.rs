@@ -301,6 +301,40 @@ pub(crate) fn emit(model: &Model, file: &str, report: &mut ImportReport) -> Ast 
     report.counts.sensors = bindings.sensors;
     report.counts.motors = bindings.motors;
 
+    // Stimuli on for part of the run: the clock, through a window.
+    let mut first = true;
+    for p in &model.pulses {
+        let Some(nname) = neuron_names.get(&p.neuron) else {
+            continue;
+        };
+        let transfer = Transfer {
+            kind: TransferKind::Window,
+            kind_span: Span::default(),
+            args: vec![
+                param("lo", quantity(p.start, "s")),
+                param("hi", quantity(p.end, "s")),
+                param("gain", quantity(p.current, "nA")),
+            ],
+            span: Span::default(),
+        };
+        let mut it = item(ItemKind::Sense(SenseBinding {
+            sensor: path(spinal_syntax::CLOCK_SENSOR),
+            neuron: path(nname),
+            transfer,
+        }));
+        it.trivia.trailing = Some(format!(
+            "// animatlab {} \"{}\" (stimulus)",
+            comment_safe(&p.id),
+            comment_safe(&p.name)
+        ));
+        if first {
+            it.trivia.leading = vec![String::new()];
+            first = false;
+        }
+        items.push(it);
+    }
+    report.counts.pulse_stimuli = model.pulses.len();
+
     Ast {
         file: FileId::default(),
         items,

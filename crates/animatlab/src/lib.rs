@@ -3,7 +3,7 @@
 //!
 //! The import runs in two stages:
 //! 1. [`read_model`]: XML → [`model::Model`], a typed record of the IntegrateFireSim
-//!    content (neurons, synapse types, connections, adapters, constant stimuli) in SI units,
+//!    content (neurons, synapse types, connections, adapters, current stimuli) in SI units,
 //!    with every ID checked and every element that is left out listed in an
 //!    [`ImportReport`].
 //! 2. [`import`]: the model → a `spinal_syntax` AST and its canonical text (the network

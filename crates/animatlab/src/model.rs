@@ -387,6 +387,26 @@ pub struct TonicStimulus {
     pub element: Element,
 }
 
+/// A current injected into an IF neuron for part of the simulation: `sense time` through a
+/// `window` in the imported network.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PulseStimulus {
+    /// AnimatLab ID.
+    pub id: String,
+    /// Display name.
+    pub name: String,
+    /// Target neuron ID.
+    pub neuron: String,
+    /// Current (A).
+    pub current: f64,
+    /// When it starts, s.
+    pub start: f64,
+    /// When it ends, s.
+    pub end: f64,
+    /// Where it was read.
+    pub element: Element,
+}
+
 /// The neural content of one AnimatLab file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
@@ -412,6 +432,8 @@ pub struct Model {
     pub body_parts: Vec<BodyPart>,
     /// Constant tonic stimuli into IF neurons, sorted by ID.
     pub stimuli: Vec<TonicStimulus>,
+    /// Current stimuli on for part of the simulation, sorted by ID.
+    pub pulses: Vec<PulseStimulus>,
 }
 
 impl Model {
@@ -457,5 +479,6 @@ impl Model {
         self.adapters.sort_by(|a, b| a.id.cmp(&b.id));
         self.body_parts.sort_by(|a, b| a.id.cmp(&b.id));
         self.stimuli.sort_by(|a, b| a.id.cmp(&b.id));
+        self.pulses.sort_by(|a, b| a.id.cmp(&b.id));
     }
 }

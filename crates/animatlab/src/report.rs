@@ -101,6 +101,8 @@ pub struct ImportCounts {
     pub motors: usize,
     /// Constant stimuli folded into tonic currents.
     pub tonic_stimuli: usize,
+    /// Stimuli on for part of the run, imported as `sense time` windows.
+    pub pulse_stimuli: usize,
 }
 
 /// What an import did.
@@ -175,7 +177,7 @@ impl ImportReport {
         let mut out = String::new();
         let _ = writeln!(
             out,
-            "{}: imported {} neurons ({} spiking, {} graded), {} synapses ({} spiking, {} graded, {} electrical), {} sensors, {} motors, {} tonic stimuli",
+            "{}: imported {} neurons ({} spiking, {} graded), {} synapses ({} spiking, {} graded, {} electrical), {} sensors, {} motors, {} tonic and {} timed stimuli",
             self.file,
             c.spiking_neurons + c.graded_neurons,
             c.spiking_neurons,
@@ -187,6 +189,7 @@ impl ImportReport {
             c.sensors,
             c.motors,
             c.tonic_stimuli,
+            c.pulse_stimuli,
         );
         for (disposition, title) in [
             (Disposition::Lost, "not imported"),

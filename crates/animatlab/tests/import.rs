@@ -176,8 +176,16 @@ fn minimal_asim_maps_every_supported_element() {
         "{}",
         imp.text
     );
-    // Lost: the windowed stimulus, the FR neuron and its synapse, the body parts.
-    assert_eq!(imp.report.count(ItemKind::Stimulus, Disposition::Lost), 1);
+    // The windowed stimulus is the clock through a window.
+    assert_eq!(imp.report.count(ItemKind::Stimulus, Disposition::Lost), 0);
+    assert_eq!(c.pulse_stimuli, 1);
+    assert!(
+        imp.text
+            .contains("sense time -> pre_a : window(lo = 1 s, hi = 2 s, gain = 10 nA)"),
+        "{}",
+        imp.text
+    );
+    // Lost: the FR neuron and its synapse, the body parts.
     assert_eq!(
         imp.report
             .count(ItemKind::FiringRateNeuron, Disposition::Lost),
@@ -191,7 +199,6 @@ fn minimal_asim_maps_every_supported_element() {
     assert_eq!(imp.report.count(ItemKind::BodyPart, Disposition::Lost), 4);
     let render = imp.report.render();
     assert!(render.contains("minimal.asim:"), "{render}");
-    assert!(render.contains("`Pulse A`"), "{render}");
     assert!(!render.contains("facilitation RelFacil"), "{render}");
     let checked = round_trip("minimal_asim", &imp);
     // AnimatLab's facilitation is additive, and so is the kernel class it compiles to.
@@ -750,8 +757,9 @@ fn simple_cpg_checks(imp: &Imported) {
         7
     );
     assert!(m.modules.iter().all(|md| close(md.ca_equil, 0.05)));
-    // Both current stimuli are time-windowed: reported, not imported.
-    assert_eq!(lost(imp, ItemKind::Stimulus), 2);
+    // Both current stimuli are time-windowed: imported as the clock through a window.
+    assert_eq!(lost(imp, ItemKind::Stimulus), 0);
+    assert_eq!(imp.report.counts.pulse_stimuli, 2);
 }
 
 #[test]
@@ -908,22 +916,24 @@ fn every_sample_reads_the_same_with_read_model_and_is_deterministic() {
     }
 }
 
-/// The SimpleCPG project starts its half-center with a 0.1 s pulse into `Ext HC`, which
-/// spinal cannot import: the report names the pulse's neuron and says how to start the
-/// rhythm instead, and that advice works. As imported the two half-center neurons sit at
-/// one equilibrium; with `Ext HC` started 5 mV higher they alternate.
+/// The SimpleCPG project starts its half-center with a 0.1 s pulse into `Ext HC` and moves
+/// its phase with a 0.2 s pulse into `Input` at 5.2 s: both are imported as the clock
+/// through a window, and with them the half-center alternates; without them its two
+/// neurons sit at one equilibrium.
 #[test]
-fn simple_cpg_lost_start_pulse_is_reported_with_a_way_to_start_it() {
+fn simple_cpg_timed_stimuli_are_clock_windows_that_start_the_rhythm() {
     let Some(aproj) = sample("buckbaskin-animatlab_SimpleCPG.aproj") else {
         return;
     };
     let imp = import_ok("SimpleCPG.aproj", &aproj);
-    let report = imp.report.render();
-    assert!(
-        report.contains("`CPG Start`: 0.1 nA current into `Ext HC` active only from 0 s to 0.1 s")
-            && report.contains("`V_init`"),
-        "{report}"
-    );
+    assert_eq!(imp.report.counts.pulse_stimuli, 2);
+    assert_eq!(imp.report.count(ItemKind::Stimulus, Disposition::Lost), 0);
+    for line in [
+        "sense time -> ext_hc : window(lo = 0 s, hi = 0.1 s, gain = 0.1 nA)",
+        "sense time -> input : window(lo = 5.2 s, hi = 5.4 s, gain = 20 nA)",
+    ] {
+        assert!(imp.text.contains(line), "no `{line}` in:\n{}", imp.text);
+    }
     let checked = round_trip("simple_cpg", &imp);
     let compiled = spinal_net::compile(&checked);
     let idx = |name: &str| {
@@ -952,16 +962,34 @@ fn simple_cpg_lost_start_pulse_is_reported_with_a_way_to_start_it() {
         }
         n
     };
-    assert_eq!(
-        swaps(&compiled.spec),
-        0,
-        "as imported, the half-center does not start"
-    );
-    let mut started = compiled.spec.clone();
-    started.neurons[ext].v_init += 0.005;
-    let n = swaps(&started);
+    let n = swaps(&compiled.spec);
     assert!(
         n >= 8,
-        "started 5 mV higher, it alternates: {n} swaps in 9 s"
+        "started by its pulse, it alternates: {n} swaps in 9 s"
     );
+    let mut unstarted = compiled.spec.clone();
+    unstarted
+        .inputs
+        .retain(|i| i.source != spinal_kernel::InputSource::Clock);
+    assert_eq!(unstarted.inputs.len(), compiled.spec.inputs.len() - 2);
+    assert_eq!(swaps(&unstarted), 0, "without its pulses it does not start");
+}
+
+/// A current stimulus that ends before it starts is reported, not imported as a window the
+/// checks would refuse.
+#[test]
+fn a_stimulus_that_ends_before_it_starts_is_reported() {
+    let text = fixture("minimal.asim").replace(
+        "<StartTime>1</StartTime>\n<EndTime>2</EndTime>",
+        "<StartTime>2</StartTime>\n<EndTime>1</EndTime>",
+    );
+    assert!(
+        text.contains("<StartTime>2</StartTime>"),
+        "the fixture changed"
+    );
+    let imp = import_ok("minimal.asim", &text);
+    assert_eq!(imp.report.counts.pulse_stimuli, 0);
+    assert_eq!(imp.report.count(ItemKind::Stimulus, Disposition::Lost), 1);
+    assert!(imp.report.render().contains("ends before it starts"));
+    round_trip("reversed_pulse", &imp);
 }

@@ -66,6 +66,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // 0 N → ~0 nA, 200 N → 10 nA, saturating at 20 nA.
         inputs: vec![InputSpec {
             neuron: ns,
+            source: spinal_kernel::InputSource::Caller,
             transfer: Transfer::Sigmoid {
                 max: 20e-9,
                 mid: 200.0,

@@ -196,6 +196,7 @@ fn bench(args: &[String]) -> Result<(), String> {
             for i in 0..nin {
                 spec.inputs.push(InputSpec {
                     neuron: NeuronId(i as u32),
+                    source: spinal_kernel::InputSource::Caller,
                     transfer: Transfer::Linear {
                         gain: 1e-12,
                         offset: 0.0,

@@ -213,6 +213,7 @@ pub fn controller_network() -> NetworkSpec {
         for a in [heel, toe, mid] {
             spec.inputs.push(InputSpec {
                 neuron: a,
+                source: crate::spec::InputSource::Caller,
                 transfer: Transfer::Sigmoid {
                     max: 20e-9,
                     mid: 200.0,

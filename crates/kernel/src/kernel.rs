@@ -6,8 +6,8 @@ use crate::models::ca::CaTable;
 use crate::ring::Rings;
 use crate::rng::Rng;
 use crate::spec::{
-    ElectricalSynSpec, GradedSynSpec, InputId, NetworkSpec, NeuronId, OutputId, StpMode,
-    SynClassId, SynKind, Transfer,
+    ElectricalSynSpec, GradedSynSpec, InputId, InputSource, NetworkSpec, NeuronId, OutputId,
+    StpMode, SynClassId, SynKind, Transfer,
 };
 use crate::state::{AhpTable, Params, F_ACC, F_NOISE_UNIFORM, F_NOISE_WHITE, F_RESET, F_SPIKING};
 use crate::validate::validate;
@@ -91,6 +91,8 @@ pub struct Kernel {
     pub(crate) in_neuron: Vec<u32>,
     pub(crate) in_transfer: Vec<Transfer>,
     pub(crate) in_current: Vec<f64>,
+    /// The inputs the kernel sets from its own clock before every step.
+    clock_inputs: Vec<InputId>,
     /// Inputs grouped by neuron: `in_by_neuron[in_off[i]..in_off[i + 1]]`.
     pub(crate) in_off: Vec<usize>,
     pub(crate) in_by_neuron: Vec<u32>,
@@ -280,6 +282,10 @@ impl Kernel {
             in_neuron: spec.inputs.iter().map(|i| i.neuron.0).collect(),
             in_transfer: spec.inputs.iter().map(|i| i.transfer).collect(),
             in_current: vec![0.0; spec.inputs.len()],
+            clock_inputs: (0..spec.inputs.len())
+                .filter(|&k| spec.inputs[k].source == InputSource::Clock)
+                .map(|k| InputId(k as u32))
+                .collect(),
             in_off,
             in_by_neuron,
             outputs: spec.outputs.iter().map(|o| o.neuron.0).collect(),
@@ -470,6 +476,12 @@ impl Kernel {
     /// Advances by one step of dt. On divergence the step is completed, the time advances, and
     /// the error names the lowest-index diverged neuron; call [`Kernel::reset`] before going on.
     pub fn step(&mut self) -> Result<(), Divergence> {
+        // Clock inputs read the time at the start of the step; none in most networks.
+        let t = self.time();
+        for k in 0..self.clock_inputs.len() {
+            let id = self.clock_inputs[k];
+            self.set_input(id, t);
+        }
         match crate::step::step(self) {
             None => Ok(()),
             Some((i, v)) => Err(Divergence {

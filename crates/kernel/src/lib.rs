@@ -89,7 +89,7 @@ mod validate;
 pub use error::{Divergence, Entity, Problem, SpecError};
 pub use kernel::{Kernel, MemoryUse};
 pub use spec::{
-    Accommodation, Ahp, CaCurrent, ElectricalSynSpec, GradedSynSpec, InputId, InputSpec,
-    NetworkSpec, NeuronId, NeuronSpec, Noise, OutputId, OutputSpec, SpikingSynSpec, Stp, StpMode,
-    SynClassId, SynClassSpec, SynKind, Transfer, VoltDep,
+    Accommodation, Ahp, CaCurrent, ElectricalSynSpec, GradedSynSpec, InputId, InputSource,
+    InputSpec, NetworkSpec, NeuronId, NeuronSpec, Noise, OutputId, OutputSpec, SpikingSynSpec, Stp,
+    StpMode, SynClassId, SynClassSpec, SynKind, Transfer, VoltDep,
 };

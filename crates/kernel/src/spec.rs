@@ -313,6 +313,20 @@ pub struct InputSpec {
     pub neuron: NeuronId,
     /// Raw value → current (A).
     pub transfer: Transfer,
+    /// Where the raw value comes from.
+    #[serde(default)]
+    pub source: InputSource,
+}
+
+/// Who sets an input's raw value.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum InputSource {
+    /// The caller, with `Kernel::set_input` (a body sensor).
+    #[default]
+    Caller,
+    /// The kernel itself, before every step: the simulated time at the start of the step
+    /// (s), so that a `window` transfer is a current pulse and a `linear` one a ramp.
+    Clock,
 }
 
 /// The map from a raw sensor value `x` to an injected current (A).

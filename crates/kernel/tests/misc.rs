@@ -34,6 +34,7 @@ fn divergence_names_the_neuron_and_time() {
     s.neurons = vec![passive(10e-9, 1e-6, -60e-3)];
     s.inputs = vec![InputSpec {
         neuron: NeuronId(0),
+        source: spinal_kernel::InputSource::Caller,
         transfer: Transfer::Linear {
             gain: 1e-9,
             offset: 0.0,
@@ -298,6 +299,7 @@ fn inputs_transfer_and_sum() {
         .iter()
         .map(|&transfer| InputSpec {
             neuron: NeuronId(0),
+            source: spinal_kernel::InputSource::Caller,
             transfer,
         })
         .collect();
@@ -459,4 +461,44 @@ fn spec_round_trips_through_json() {
     let text = serde_json::to_string(&s).unwrap();
     let back: NetworkSpec = serde_json::from_str(&text).unwrap();
     assert_eq!(s, back);
+}
+
+/// A clock input reads the time at the start of each step: a `window` transfer is a current
+/// pulse on exactly the steps whose start lies in it, and a reset starts the clock again.
+#[test]
+fn a_clock_input_is_a_pulse_on_the_steps_inside_its_window() {
+    let dt = 1e-4;
+    let mut s = net(dt);
+    s.neurons = vec![passive(10e-9, 1e-6, -60e-3)];
+    s.inputs = vec![InputSpec {
+        neuron: NeuronId(0),
+        source: spinal_kernel::InputSource::Clock,
+        transfer: Transfer::Window {
+            lo: 0.95e-3,
+            hi: 2.05e-3,
+            gain: 5e-9,
+        },
+    }];
+    let mut k = Kernel::new(&s).unwrap();
+    let on = |k: &mut Kernel| -> Vec<u64> {
+        (0..40u64)
+            .filter(|_| {
+                k.step().unwrap();
+                k.input_current(InputId(0)) > 0.0
+            })
+            .collect()
+    };
+    assert_eq!(on(&mut k), (10..=20).collect::<Vec<u64>>());
+    // The membrane moved only while the pulse was on: at rest before it, above rest after.
+    k.reset();
+    for _ in 0..10 {
+        k.step().unwrap();
+    }
+    assert_eq!(k.voltage(NeuronId(0)), -60e-3);
+    for _ in 10..21 {
+        k.step().unwrap();
+    }
+    assert!(k.voltage(NeuronId(0)) > -60e-3 + 1e-4);
+    k.reset();
+    assert_eq!(on(&mut k), (10..=20).collect::<Vec<u64>>());
 }

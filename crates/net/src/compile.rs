@@ -451,7 +451,17 @@ fn build(net: &Network) -> CompiledKernel {
     let mut input_specs = Vec::with_capacity(sens.len());
     for (i, (name, neuron, transfer)) in sens.into_iter().enumerate() {
         inputs.push((name.to_string(), k::InputId(i as u32)));
-        input_specs.push(k::InputSpec { neuron, transfer });
+        // The clock is read by the kernel itself; every other sensor by the caller.
+        let source = if name == crate::CLOCK_SENSOR {
+            k::InputSource::Clock
+        } else {
+            k::InputSource::Caller
+        };
+        input_specs.push(k::InputSpec {
+            neuron,
+            transfer,
+            source,
+        });
     }
     let mut mots: Vec<(&str, k::NeuronId, Option<k::Transfer>)> = net
         .motors()

@@ -38,6 +38,8 @@ pub use canon::{
 };
 pub use check::{check, CheckedNetwork};
 pub use compile::{compile, compile_with, CompiledKernel, Tunable, TuneError};
+pub use spinal_syntax::CLOCK_SENSOR;
+
 pub use dot::{builtin_svg, dot_to_svg, to_dot, Layout};
 pub use graph::Network;
 pub use retune::{as_written, retune, retune_source, written_factors};

@@ -210,3 +210,41 @@ fn dot_has_clusters_and_arrow_styles() {
         )
     );
 }
+
+/// `time` is a sensor of every body: the simulated time in seconds, read by the kernel
+/// itself. Its transfers take times (a window in seconds, a gain per second); anything
+/// else is a unit error.
+#[test]
+fn the_clock_is_a_sensor_of_every_body_read_by_the_kernel() {
+    let path = common::repo().join("pulse.snn");
+    for body in ["body none {}", "body biped", "body leg { muscle m }"] {
+        let text = format!(
+            "network p\n{body}\nparams cell : lif {{ C = 10 nF  g_leak = 1 uS }}\nneuron a : cell\nneuron b : cell\n\
+             sense time -> a : window(lo = 200 ms, hi = 0.3 s, gain = 20 nA)\n\
+             sense time -> b : linear(gain = 2 nA/s)\n"
+        );
+        let out = common::run_text(&path, text);
+        let checked = out
+            .checked
+            .as_ref()
+            .unwrap_or_else(|| panic!("{body}: {}", out.rendered()));
+        assert!(!out.rendered().contains("E0401"), "{}", out.rendered());
+        let ck = compile(checked);
+        assert_eq!(ck.inputs.len(), 2);
+        assert!(ck.inputs.iter().all(|(n, _)| n == "time"));
+        for i in &ck.spec.inputs {
+            assert_eq!(i.source, spinal_kernel::InputSource::Clock);
+        }
+        assert!(ck.spec.inputs.iter().any(|i| i.transfer
+            == spinal_kernel::Transfer::Window {
+                lo: 0.2,
+                hi: 0.3,
+                gain: 20e-9
+            }));
+    }
+    let bad = "network p\nbody none {}\nparams cell : lif { C = 10 nF }\nneuron a : cell\n\
+               sense time -> a : window(lo = 200 mV, hi = 0.3 s, gain = 20 nA)\n";
+    let out = common::run_text(&path, bad.to_string());
+    assert!(out.checked.is_none());
+    assert!(out.rendered().contains("E0201"), "{}", out.rendered());
+}

@@ -5,6 +5,7 @@
 //! drives, in a network that drives muscles at all (a network with no `motor` binding is
 //! a standalone circuit for `spinal sim` and drives none). E0404: a muscle driven by two
 //! motoneurons or more. W0008: a sensor of a declared body interface that nothing reads.
+//! E0102: an interface sensor named `time`, the clock every body has.
 //!
 //! **Why it matters.** The body reads exactly one activation per muscle: an undriven
 //! muscle is limp (the leg folds), and two drivers of one muscle is ambiguous. An unknown
@@ -50,6 +51,9 @@ pub(super) fn check(net: &Network, e: &mut Emitter<'_>) {
     let sensor_set: BTreeSet<&str> = sensors.iter().map(String::as_str).collect();
     let mut read: BTreeSet<&str> = BTreeSet::new();
     for s in net.sensors() {
+        if s.sensor == crate::CLOCK_SENSOR {
+            continue;
+        }
         if sensor_set.contains(s.sensor.as_str()) {
             read.insert(s.sensor.as_str());
             continue;
@@ -63,7 +67,7 @@ pub(super) fn check(net: &Network, e: &mut Emitter<'_>) {
         d = match suggest(&s.sensor, sensors.iter().map(String::as_str)) {
             Some(c) => d.with_help(format!("did you mean `{c}`?")),
             None => d.with_help(match net.body() {
-                Body::Biped => "the biped's sensors are heel_contact, toe_contact, {hip,knee,ankle}_angle, {hip,knee,ankle}_velocity and MUSCLE_length/MUSCLE_tension, each [L] or [R]".to_string(),
+                Body::Biped => "the biped's sensors are heel_contact, toe_contact, {hip,knee,ankle}_angle, {hip,knee,ankle}_velocity and MUSCLE_length/MUSCLE_tension, each [L] or [R], and `time`, the clock".to_string(),
                 Body::Interface { .. } => "declare it in the body interface: `sensor NAME : KIND`".to_string(),
             }),
         };
@@ -171,6 +175,18 @@ pub(super) fn check(net: &Network, e: &mut Emitter<'_>) {
     }
     if let Body::Interface { sensors, .. } = net.body() {
         for (name, _, span) in sensors {
+            if name == crate::CLOCK_SENSOR {
+                e.plain(
+                    Diagnostic::new(
+                        Code::DUPLICATE_NAME,
+                        *span,
+                        format!("every body has a sensor `{name}` already: the clock"),
+                    )
+                    .with_label("declared again here")
+                    .with_help("give this sensor another name"),
+                );
+                continue;
+            }
             if !read.contains(name.as_str()) {
                 e.plain(
                     Diagnostic::new(

@@ -181,6 +181,8 @@ pub(crate) enum SensorKind {
     Length,
     /// N
     Tension,
+    /// s: the clock every body has ([`crate::CLOCK_SENSOR`]).
+    Time,
 }
 
 impl SensorKind {
@@ -193,6 +195,7 @@ impl SensorKind {
             SensorKind::Velocity => "velocity",
             SensorKind::Length => "length",
             SensorKind::Tension => "tension",
+            SensorKind::Time => "time",
         }
     }
 
@@ -204,6 +207,7 @@ impl SensorKind {
             SensorKind::Angle => "rad",
             SensorKind::Velocity => "rad/s",
             SensorKind::Length => "m",
+            SensorKind::Time => "s",
         }
     }
 }

@@ -114,6 +114,9 @@ impl<'a> Lowerer<'a> {
     }
 
     pub(super) fn sensor_kind_of(&mut self, name: &str) -> Option<SensorKind> {
+        if name == crate::CLOCK_SENSOR {
+            return Some(SensorKind::Time);
+        }
         if self.sensor_kinds.is_empty() {
             let list: Vec<(String, SensorKind)> = match &self.net.body {
                 Body::Biped => biped::sensors(),

@@ -409,6 +409,7 @@ pub(crate) fn sensor_dim(k: SensorKind) -> Dim {
         SensorKind::Angle => Dim::ANGLE,
         SensorKind::Velocity => Dim::ANGULAR_VELOCITY,
         SensorKind::Length => Dim::LENGTH,
+        SensorKind::Time => Dim::TIME,
     }
 }
 
