@@ -292,32 +292,24 @@ impl<'r> Assembly<'r> {
             }
             !off
         });
-        m.pulses.retain(|s| {
-            let off = disabled.contains(&s.neuron);
+        // A stimulus into a disabled neuron has no effect, whether tonic or timed.
+        let mut into_disabled = |neuron: &str, name: &str, element: &crate::model::Element| {
+            let off = disabled.contains(neuron);
             if off {
                 report.push(
                     Disposition::Ignored,
                     ItemKind::Stimulus,
-                    s.name.clone(),
-                    s.element.clone(),
+                    name.to_owned(),
+                    element.clone(),
                     "stimulus into a disabled neuron",
                 );
             }
-            !off
-        });
-        m.stimuli.retain(|s| {
-            let off = disabled.contains(&s.neuron);
-            if off {
-                report.push(
-                    Disposition::Ignored,
-                    ItemKind::Stimulus,
-                    s.name.clone(),
-                    s.element.clone(),
-                    "stimulus into a disabled neuron",
-                );
-            }
-            !off
-        });
+            off
+        };
+        m.pulses
+            .retain(|s| !into_disabled(&s.neuron, &s.name, &s.element));
+        m.stimuli
+            .retain(|s| !into_disabled(&s.neuron, &s.name, &s.element));
         m.adapters.retain(|a| {
             let neuron = match &a.dir {
                 AdapterDir::Sensor { neuron, .. } | AdapterDir::Motor { neuron, .. } => neuron,
