@@ -656,3 +656,45 @@ fn a_network_that_reads_the_clock_runs_on_the_biped() {
         "{with} spikes with the pulse, {without} without"
     );
 }
+
+/// `--push FORCE@TIME` pushes the pelvis for 0.1 s: a push of 0 N is the unpushed run byte
+/// for byte, a backward push of 2 kN topples the biped, and the summary says what was done.
+#[test]
+fn run_push_perturbs_the_walk() {
+    let none = tempfile::tempdir().unwrap();
+    let zero = tempfile::tempdir().unwrap();
+    let hard = tempfile::tempdir().unwrap();
+    assert_eq!(
+        run_biped_cli(none.path(), &["--duration", "3"])
+            .status
+            .code(),
+        Some(0)
+    );
+    assert_eq!(
+        run_biped_cli(zero.path(), &["--duration", "3", "--push", "0@1"])
+            .status
+            .code(),
+        Some(0)
+    );
+    let trace = |d: &Path| std::fs::read(d.join("trace.csv")).unwrap();
+    assert_eq!(trace(none.path()), trace(zero.path()));
+    let out = run_biped_cli(hard.path(), &["--duration", "3", "--push", "-2000@1"]);
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = summary_of(hard.path());
+    let walked = s["walked_s"].as_f64().unwrap();
+    assert!((1.0..2.5).contains(&walked), "fell at {walked} s");
+    let notes = s["notes"].to_string();
+    assert!(
+        notes.contains("pushed: 2000 N backward for 0.1 s from 1 s"),
+        "{notes}"
+    );
+    for bad in ["80", "80@-1", "80@5", "nan@1", "1e9@1"] {
+        let out = run_biped_cli(hard.path(), &["--duration", "3", "--push", bad]);
+        assert_eq!(out.status.code(), Some(1), "--push {bad}");
+    }
+}

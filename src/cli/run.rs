@@ -6,7 +6,7 @@ use crate::report::{
     cycle_frames, entrainment_svg, write_run_report, EntrainmentRun, GaitCycle, LegAngles, Line,
     PotentialPanel, RunData, VoltageRow,
 };
-use crate::sim::{alternates, ClosedLoop, Lesion, RunOptions, Summary, Wiring};
+use crate::sim::{alternates, ClosedLoop, Lesion, Push, RunOptions, Summary, Wiring};
 use crate::Front;
 use spinal_body::{
     frame_strips_svg, posture, BodyConfig, FrameStrip, Pose, SensorId, Side, Terrain,
@@ -35,6 +35,12 @@ pub(crate) struct Args {
     /// whether the gait settles from another initial state.
     #[arg(long)]
     launch_speed: Option<f64>,
+    /// Push the pelvis: `FORCE@TIME`, a horizontal force (N, forward positive) for 0.1 s
+    /// from TIME (s); repeat for several pushes. How large a push the gait survives is a
+    /// measure of how stable it is. Pushes the main run only, not the runs of
+    /// `--entrainment` or `--robustness`.
+    #[arg(long, value_name = "FORCE@TIME", allow_hyphen_values = true)]
+    push: Vec<String>,
     /// The human gait reference (folder or CSV); default: $SPINAL_GAIT_REFERENCE or ../shared/gait-reference.
     #[arg(long)]
     gait_reference: Option<PathBuf>,
@@ -85,6 +91,43 @@ fn cut_sensors(names: &[String]) -> Result<Vec<SensorId>, String> {
         }
     }
     Ok(out)
+}
+
+/// How long a `--push` lasts, s.
+const PUSH_DURATION_S: f64 = 0.1;
+/// The strongest `--push`, N (two hundred times the biped's weight).
+const MAX_PUSH_N: f64 = 100_000.0;
+
+/// `--push FORCE@TIME` values, each checked: a finite force of at most [`MAX_PUSH_N`], a
+/// time within the run.
+fn parse_pushes(given: &[String], duration: f64) -> Result<Vec<Push>, String> {
+    given
+        .iter()
+        .map(|g| {
+            let bad = |why: &str| format!("--push {g}: {why}");
+            let (force, at) = g
+                .split_once('@')
+                .ok_or_else(|| bad("expected FORCE@TIME, e.g. `80@10` (80 N forward at 10 s)"))?;
+            let number = |s: &str| s.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+            let force_n = number(force).ok_or_else(|| bad("the force is not a finite number"))?;
+            let at_s = number(at).ok_or_else(|| bad("the time is not a finite number"))?;
+            if force_n.abs() > MAX_PUSH_N {
+                return Err(bad(&format!(
+                    "forces are at most {MAX_PUSH_N} N either way"
+                )));
+            }
+            if !(0.0..duration).contains(&at_s) {
+                return Err(bad(&format!(
+                    "the time must be within the run, 0 to {duration} s"
+                )));
+            }
+            Ok(Push {
+                at_s,
+                duration_s: PUSH_DURATION_S,
+                force_n,
+            })
+        })
+        .collect()
 }
 
 /// A network file compiled for the closed loop.
@@ -216,6 +259,7 @@ fn run_inner(a: &Args) -> Result<u8, String> {
     }
     super::robustness::check_args(a.robustness, a.robustness_scale)?;
     let cut = cut_sensors(&a.cut)?;
+    let pushes = parse_pushes(&a.push, duration)?;
     let reference = super::gait_reference(a.gait_reference.as_deref())?;
     super::check_writable_dir(&a.out)?;
     let cut_note = (!cut.is_empty()).then(|| {
@@ -233,6 +277,7 @@ fn run_inner(a: &Args) -> Result<u8, String> {
     let opts = RunOptions {
         duration,
         probes: probes(&p.compiled.neuron_names),
+        pushes: pushes.clone(),
         ..RunOptions::default()
     };
     let bar = if a.quiet || duration < 5.0 {
@@ -266,6 +311,19 @@ fn run_inner(a: &Args) -> Result<u8, String> {
         reference.as_ref().map_err(Clone::clone),
     );
     summary.notes.extend(cut_note);
+    summary.notes.extend(pushes.iter().map(|p| {
+        format!(
+            "pushed: {} N {} for {} s from {} s",
+            p.force_n.abs(),
+            if p.force_n < 0.0 {
+                "backward"
+            } else {
+                "forward"
+            },
+            p.duration_s,
+            p.at_s
+        )
+    }));
     let json = summary.to_json();
     crate::cli::write_atomic_with(&a.out.join("trace.csv"), |w| out.trace.write_csv(w))?;
     crate::cli::write_atomic(&a.out.join("summary.json"), json.as_bytes())?;

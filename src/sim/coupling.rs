@@ -99,6 +99,29 @@ pub struct RunOptions {
     /// network's own rhythm stays in the trace (the entrainment comparison). The outcome's
     /// `walked_s` and `x_end` are still those at the fall.
     pub after_fall: bool,
+    /// Perturbations: horizontal pushes on the pelvis.
+    pub pushes: Vec<Push>,
+}
+
+/// A horizontal force on the pelvis's centre of mass for a while: an experiment's push.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Push {
+    /// When it starts, s.
+    pub at_s: f64,
+    /// How long it lasts, s.
+    pub duration_s: f64,
+    /// The force, N, forward positive.
+    pub force_n: f64,
+}
+
+impl Push {
+    /// Whether the physics step that starts at step `k` (of `dt`) is pushed: from the step
+    /// nearest `at_s` for the whole steps nearest `duration_s`.
+    fn covers(&self, k: u64, dt: f64) -> bool {
+        let first = (self.at_s / dt).round() as u64;
+        let n = (self.duration_s / dt).round().max(1.0) as u64;
+        (first..first.saturating_add(n)).contains(&k)
+    }
 }
 
 impl RunOptions {
@@ -122,6 +145,7 @@ impl Default for RunOptions {
             pose_every: 50,
             probes: Vec::new(),
             after_fall: false,
+            pushes: Vec::new(),
         }
     }
 }
@@ -399,6 +423,11 @@ impl ClosedLoop {
         let mut fell_at: Option<(f64, f64)> = None;
         let per_second = (1.0 / dt).round().max(1.0) as u64;
         for k in 1..=total {
+            for p in &opts.pushes {
+                if p.covers(k - 1, dt) {
+                    self.body.push_pelvis([p.force_n, 0.0]);
+                }
+            }
             let track = !probe_ids.is_empty();
             exchange(
                 &mut self.kernel,
@@ -482,6 +511,24 @@ impl ClosedLoop {
 mod tests {
     use super::*;
     use spinal_kernel::{InputSpec, NeuronSpec, OutputSpec};
+
+    #[test]
+    fn a_push_covers_the_steps_nearest_its_window() {
+        let p = Push {
+            at_s: 10.0,
+            duration_s: 0.1,
+            force_n: 50.0,
+        };
+        let dt = 1e-3;
+        let covered: Vec<u64> = (9_990..10_110).filter(|&k| p.covers(k, dt)).collect();
+        assert_eq!(covered, (10_000..10_100).collect::<Vec<u64>>());
+        // A push shorter than a step still lasts one.
+        let short = Push {
+            duration_s: 1e-6,
+            ..p
+        };
+        assert_eq!((0..20_000).filter(|&k| short.covers(k, dt)).count(), 1);
+    }
 
     /// A plant that logs every call and the kernel time is not visible to it, so the log
     /// holds the sequence only; the test checks the kernel time separately.

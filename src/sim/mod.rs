@@ -30,7 +30,7 @@ mod rhythm;
 mod summary;
 mod trace;
 
-pub use coupling::{ClosedLoop, Lesion, Outcome, RunOptions, SimError, Wiring};
+pub use coupling::{ClosedLoop, Lesion, Outcome, Push, RunOptions, SimError, Wiring};
 pub use gait::{GaitMetrics, GaitReference, ReferenceError};
 pub use rhythm::{alternates, fictive_spikes};
 pub use summary::Summary;

@@ -70,6 +70,9 @@ pub struct Biped {
     pelvis: RigidBodyHandle,
     legs: [Leg; 2],
     robot_bodies: Vec<RigidBodyHandle>,
+    /// Each robot body's mass, kg, in `robot_bodies` order: rapier's own masses are only
+    /// computed by the first step.
+    body_mass: Vec<f64>,
     /// Sum of the masses handed to the rigid bodies, kg (rapier fills its own mass
     /// fields only on the first step, so they cannot be read before it).
     mass_kg: f64,
@@ -88,6 +91,8 @@ pub struct Biped {
     /// Pitch stiffness of the tuning aid (`set_pitch_assist`), N·m/rad; 0 unless a search
     /// sets it.
     assist_kp: f64,
+    /// A force on the pelvis's centre of mass for the next step only (`push_pelvis`), N.
+    push: [f64; 2],
     /// The ground's contact hook (a downhill slope's edge).
     hooks: GroundHooks,
     /// Every hinge and its limits in rapier's sense, for [`Biped::gate_limits`].
@@ -533,6 +538,16 @@ impl Biped {
             ccd: CCDSolver::new(),
             pelvis,
             legs,
+            body_mass: std::iter::once(cfg.pelvis.mass)
+                .chain((0..legs.len()).flat_map(|_| {
+                    [
+                        cfg.thigh.mass,
+                        cfg.shank.mass,
+                        cfg.foot.heel_mass,
+                        cfg.foot.toe_mass,
+                    ]
+                }))
+                .collect(),
             robot_bodies,
             mass_kg: cfg.total_mass(),
             robot_colliders,
@@ -553,6 +568,7 @@ impl Biped {
             pelvis_geom: [p.width, p.height, p.hip_above_bottom],
             terrain: terrain.clone(),
             assist_kp: 0.0,
+            push: [0.0; 2],
             hooks,
             hinges,
             gate: cfg.sim.solver_substeps == 1,
@@ -588,6 +604,13 @@ impl Biped {
     /// The current activation of a muscle (0..1).
     pub fn activation(&self, muscle: MuscleId) -> f64 {
         self.muscles[muscle.index()].activation
+    }
+
+    /// An experiment's perturbation: a force (N, world frame, `[x, y]`) on the pelvis's centre
+    /// of mass during the next step only; call it every step for a push that lasts. A
+    /// non-finite component counts as 0.
+    pub fn push_pelvis(&mut self, force: [f64; 2]) {
+        self.push = force.map(|f| if f.is_finite() { f } else { 0.0 });
     }
 
     /// A search aid, never part of a run: a spring-damper torque on the pelvis toward its
@@ -637,6 +660,11 @@ impl Biped {
             let rb = &mut self.bodies[b];
             rb.reset_forces(false);
             rb.reset_torques(false);
+        }
+        if self.push != [0.0; 2] {
+            let f = V2::new(self.push[0] as Real, self.push[1] as Real);
+            self.bodies[self.pelvis].add_force(f, false);
+            self.push = [0.0; 2];
         }
         if self.assist_kp > 0.0 {
             let rb = &mut self.bodies[self.pelvis];
@@ -834,10 +862,8 @@ impl Biped {
     pub fn center_of_mass(&self) -> [f64; 2] {
         let mut c = [0.0; 2];
         let mut m = 0.0;
-        for &b in &self.robot_bodies {
-            let rb = &self.bodies[b];
-            let p = rb.center_of_mass();
-            let mb = rb.mass() as f64;
+        for (&b, &mb) in self.robot_bodies.iter().zip(&self.body_mass) {
+            let p = self.bodies[b].center_of_mass();
             c[0] += p.x as f64 * mb;
             c[1] += p.y as f64 * mb;
             m += mb;
@@ -1066,6 +1092,46 @@ mod tests {
             }
         }
         out
+    }
+
+    /// A push changes the body's momentum by its impulse: 100 N for 0.1 s on a 50 kg body
+    /// at rest in zero gravity (nothing else pushes it) moves its centre of mass at 0.2 m/s.
+    #[test]
+    fn a_push_gives_the_body_its_impulse() {
+        let mut cfg = BodyConfig::default();
+        cfg.sim.gravity = 0.0;
+        cfg.launch.forward_velocity = 0.0;
+        let mut b = Biped::new(&cfg, &Terrain::flat()).expect("biped");
+        let x0 = b.center_of_mass()[0];
+        for _ in 0..100 {
+            b.push_pelvis([100.0, 0.0]);
+            b.step();
+        }
+        let x1 = b.center_of_mass()[0];
+        for _ in 0..400 {
+            b.step();
+        }
+        let x2 = b.center_of_mass()[0];
+        let v = (x2 - x1) / 0.4;
+        let want = 100.0 * 0.1 / b.total_mass();
+        assert!((v - want).abs() < 0.02 * want, "{v} m/s, want {want}");
+        // During the push it accelerates uniformly: half of F t^2 / (2 M) short of v t.
+        assert!(((x1 - x0) - 0.5 * want * 0.1).abs() < 0.05 * 0.5 * want * 0.1);
+        // A push lasts one step unless renewed: against the same body unpushed, the centre
+        // of mass is ahead by the one step's impulse over M, times the time since.
+        let mut pushed = Biped::new(&cfg, &Terrain::flat()).expect("biped");
+        let mut still = Biped::new(&cfg, &Terrain::flat()).expect("biped");
+        pushed.push_pelvis([100.0, 0.0]);
+        for _ in 0..101 {
+            pushed.step();
+            still.step();
+        }
+        let ahead = pushed.center_of_mass()[0] - still.center_of_mass()[0];
+        let want = 100.0 * cfg.sim.dt / pushed.total_mass() * 0.101;
+        assert!(
+            (ahead - want).abs() < 0.05 * want,
+            "{ahead} m ahead, want {want}"
+        );
     }
 
     #[test]
