@@ -19,11 +19,7 @@ pub(crate) fn write_atomic_with(
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<(), String> {
     let dir = parent_dir(path);
-    if dir.is_file() {
-        return Err(format!("{}: is a file, not a folder", dir.display()));
-    }
-    std::fs::create_dir_all(dir)
-        .map_err(|e| format!("{}: cannot create directory: {e}", dir.display()))?;
+    ensure_dir(dir)?;
     let mut builder = tempfile::Builder::new();
     #[cfg(unix)]
     builder.permissions(output_permissions(path));
@@ -48,15 +44,20 @@ pub(crate) fn write_atomic_with(
 /// the folder if needed and makes (and removes) a temporary file in it, so that a run does
 /// not simulate for minutes to fail at its first write.
 pub(crate) fn check_writable_dir(dir: &Path) -> Result<(), String> {
-    if dir.is_file() {
-        return Err(format!("{}: is a file, not a folder", dir.display()));
-    }
-    std::fs::create_dir_all(dir)
-        .map_err(|e| format!("{}: cannot create directory: {e}", dir.display()))?;
+    ensure_dir(dir)?;
     tempfile::Builder::new()
         .tempfile_in(dir)
         .map(drop)
         .map_err(|e| format!("{}: cannot write into it: {e}", dir.display()))
+}
+
+/// Creates `dir` and its parents if needed; a file in its place is an error.
+fn ensure_dir(dir: &Path) -> Result<(), String> {
+    if dir.is_file() {
+        return Err(format!("{}: is a file, not a folder", dir.display()));
+    }
+    std::fs::create_dir_all(dir)
+        .map_err(|e| format!("{}: cannot create directory: {e}", dir.display()))
 }
 
 /// The folder that `path` (a file to be written) will be written into.

@@ -217,10 +217,6 @@ fn parse_inputs(
             .ok()
             .filter(|v: &f64| v.is_finite())
             .ok_or_else(|| format!("--input {g}: `{value}` is not a finite number"))?;
-        let known: Vec<&(String, InputId)> = known
-            .iter()
-            .filter(|(n, _)| n != spinal_net::CLOCK_SENSOR)
-            .collect();
         let ids: Vec<InputId> = known
             .iter()
             .filter(|(n, _)| n == name)

@@ -42,21 +42,13 @@ impl GaitCycle {
     #[must_use]
     pub fn mean_at(&self, pct: f64) -> [f64; 3] {
         let x = pct.rem_euclid(100.0);
-        let p = &self.pct;
-        let at = |y: &[f64]| -> f64 {
-            let n = p.len().min(y.len());
+        let at = |y: &[f64]| {
+            let n = self.pct.len().min(y.len());
             if n == 0 {
-                return 0.0;
+                0.0
+            } else {
+                interp(&self.pct[..n], &y[..n], x)
             }
-            let j = p[..n].partition_point(|&q| q <= x);
-            if j == 0 {
-                return y[0];
-            }
-            if j >= n {
-                return y[n - 1];
-            }
-            let f = (x - p[j - 1]) / (p[j] - p[j - 1]);
-            y[j - 1] + f * (y[j] - y[j - 1])
         };
         [
             at(&self.hip.mean),

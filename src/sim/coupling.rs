@@ -51,10 +51,6 @@ impl Wiring {
             transfers: vec![None; outputs.len()],
         };
         for (name, id) in inputs {
-            // The kernel reads its own clock.
-            if name == spinal_net::CLOCK_SENSOR {
-                continue;
-            }
             match SensorId::from_name(name) {
                 Some(s) => w.inputs.push((s, *id)),
                 None => unknown.push(format!("sensor `{name}`")),

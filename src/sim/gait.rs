@@ -337,15 +337,17 @@ pub(crate) fn metrics(
     let end = trace.time.last().copied().unwrap_or(0.0);
     for leg in 0..2 {
         let s = &contacts.strikes[leg];
-        let mut strides: Vec<(f64, f64)> = s
+        // Each stride with the index of its first strike (whose peak force it is).
+        let mut strides: Vec<(usize, f64, f64)> = s
             .windows(2)
-            .map(|w| (w[0], w[1]))
-            .filter(|(a, b)| (MIN_STRIDE..=MAX_STRIDE).contains(&(b - a)) && *b <= end)
+            .enumerate()
+            .map(|(k, w)| (k, w[0], w[1]))
+            .filter(|(_, a, b)| (MIN_STRIDE..=MAX_STRIDE).contains(&(b - a)) && *b <= end)
             .collect();
         if strides.len() > 1 {
             strides.remove(0);
         }
-        for (a, b) in strides {
+        for (k, a, b) in strides {
             let p = b - a;
             periods.push(p);
             stances.push(contacts.stance_within(leg, a, b) / p);
@@ -360,9 +362,7 @@ pub(crate) fn metrics(
             if let Some(c) = swing_clearance(contacts, trace, leg, a, b) {
                 clearances.push(c);
             }
-            if let Some(k) = s.iter().position(|&x| x == a) {
-                grf_peaks.push(contacts.peaks[leg][k] / weight);
-            }
+            grf_peaks.push(contacts.peaks[leg][k] / weight);
             for (q, slot) in grf_sum.iter_mut().enumerate() {
                 let t = a + p * q as f64 / 100.0;
                 let f = |i: usize| trace.contacts[i][leg][0] + trace.contacts[i][leg][1];

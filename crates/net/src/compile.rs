@@ -36,8 +36,9 @@ pub struct CompiledKernel {
     pub spec: k::NetworkSpec,
     /// Neuron names, indexed by kernel neuron id.
     pub neuron_names: Vec<String>,
-    /// Sensor inputs: sensor name and the kernel input it feeds (a sensor bound to two
-    /// neurons appears twice).
+    /// Sensor inputs the caller sets: sensor name and the kernel input it feeds (a sensor
+    /// bound to two neurons appears twice). The clock's inputs are not here: the kernel
+    /// sets them itself.
     pub inputs: Vec<(String, k::InputId)>,
     /// Motor outputs: muscle name and the kernel output to read.
     pub outputs: Vec<(String, k::OutputId)>,
@@ -450,11 +451,11 @@ fn build(net: &Network) -> CompiledKernel {
     let mut inputs = Vec::with_capacity(sens.len());
     let mut input_specs = Vec::with_capacity(sens.len());
     for (i, (name, neuron, transfer)) in sens.into_iter().enumerate() {
-        inputs.push((name.to_string(), k::InputId(i as u32)));
         // The clock is read by the kernel itself; every other sensor by the caller.
         let source = if name == crate::CLOCK_SENSOR {
             k::InputSource::Clock
         } else {
+            inputs.push((name.to_string(), k::InputId(i as u32)));
             k::InputSource::Caller
         };
         input_specs.push(k::InputSpec {

@@ -230,8 +230,9 @@ fn the_clock_is_a_sensor_of_every_body_read_by_the_kernel() {
             .unwrap_or_else(|| panic!("{body}: {}", out.rendered()));
         assert!(!out.rendered().contains("E0401"), "{}", out.rendered());
         let ck = compile(checked);
-        assert_eq!(ck.inputs.len(), 2);
-        assert!(ck.inputs.iter().all(|(n, _)| n == "time"));
+        // Nothing for the caller to set: both inputs are the kernel's.
+        assert!(ck.inputs.is_empty(), "{:?}", ck.inputs);
+        assert_eq!(ck.spec.inputs.len(), 2);
         for i in &ck.spec.inputs {
             assert_eq!(i.source, spinal_kernel::InputSource::Clock);
         }
