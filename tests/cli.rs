@@ -502,6 +502,56 @@ fn tune_scores_against_the_stricter_fall_it_is_given() {
     }
 }
 
+/// `--push` adds conditions the walk must survive pushed: a harmless push is the same
+/// condition as surviving the terrain unpushed, one that topples the committed walk costs
+/// its start the time it no longer walks.
+#[test]
+fn tune_scores_the_pushes_it_must_survive() {
+    let dir = tmp();
+    let ck = dir.path().join("ck.json").display().to_string();
+    let out_file = dir.path().join("tuned.snn").display().to_string();
+    let search = |extra: &[&str]| {
+        let mut v = vec!["--population", "4", "--duration", "1", "--seed", "2"];
+        v.extend_from_slice(extra);
+        spinal(&tune_args(&ck, &out_file, &v))
+    };
+    let start_cost = |extra: &[&str]| {
+        let out = search(&[extra, &["--generations", "1"]].concat());
+        assert_eq!(code(&out), 0, "{}", stderr(&out));
+        number_after(&stderr(&out), "start: cost ")
+    };
+    let unpushed = start_cost(&["--survive", "flat"]);
+    assert_eq!(start_cost(&["--push", "0@0.2"]), unpushed);
+    let toppled = start_cost(&["--push", "-2000@0.2"]);
+    assert!(toppled > unpushed, "pushed {toppled}, unpushed {unpushed}");
+    let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
+    assert!(tuned.contains("--push -2000@0.2"), "{tuned}");
+    // Resuming with another push is another search.
+    let out = search(&["--generations", "2", "--push", "-1000@0.2", "--resume"]);
+    assert_eq!(code(&out), 1);
+    assert!(stderr(&out).contains("--push"), "{}", stderr(&out));
+    // A push after the rollout's end, or no force, is refused before any rollout.
+    for bad in ["100@1.5", "x@0.2", "100"] {
+        let out = search(&["--generations", "1", "--push", bad]);
+        assert_eq!(code(&out), 1, "{bad}");
+        assert!(
+            stderr(&out).contains(&format!("--push {bad}")),
+            "{}",
+            stderr(&out)
+        );
+    }
+    // The rollout length of pushes is `--survive-duration`.
+    let out = search(&[
+        "--generations",
+        "1",
+        "--push",
+        "100@1.5",
+        "--survive-duration",
+        "2",
+    ]);
+    assert_eq!(code(&out), 0, "{}", stderr(&out));
+}
+
 #[test]
 fn tune_writes_checks_and_resumes_only_the_same_search() {
     let dir = tmp();
@@ -614,11 +664,11 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
         ),
         (
             &["--survive-duration", "0.2"][..],
-            "no --survive conditions",
+            "no --survive or --push conditions",
         ),
         (
             &["--survive", ",", "--survive-duration", "0.2"][..],
-            "no --survive conditions",
+            "no --survive or --push conditions",
         ),
         (&[&survive[..], &["0"]].concat()[..], "--survive-duration 0"),
         (

@@ -100,7 +100,7 @@ const MAX_PUSH_N: f64 = 100_000.0;
 
 /// `--push FORCE@TIME` values, each checked: a finite force of at most [`MAX_PUSH_N`], a
 /// time within the run.
-fn parse_pushes(given: &[String], duration: f64) -> Result<Vec<Push>, String> {
+pub(crate) fn parse_pushes(given: &[String], duration: f64) -> Result<Vec<Push>, String> {
     given
         .iter()
         .map(|g| {

@@ -20,6 +20,9 @@ pub(super) struct Checkpoint {
     /// `--survive-duration` (absent in checkpoints written before it existed: `duration`).
     #[serde(default)]
     pub(super) survive_duration: Option<f64>,
+    /// `--push`, as given (empty in checkpoints written before it existed: none).
+    #[serde(default)]
+    pub(super) pushes: Vec<String>,
     /// `--min-speed` (absent in checkpoints written before it existed: none).
     #[serde(default)]
     pub(super) min_speed: Option<f64>,
@@ -62,6 +65,7 @@ pub(super) struct Expected<'a> {
     pub(super) terrains: &'a [String],
     pub(super) survive: &'a [String],
     pub(super) survive_duration: f64,
+    pub(super) pushes: &'a [String],
     pub(super) body: &'a str,
     pub(super) anneal: u64,
 }
@@ -143,6 +147,13 @@ impl Checkpoint {
                 a.checkpoint.display(),
                 self.survive.join(","),
                 self.survive_duration.unwrap_or(self.duration)
+            ));
+        }
+        if self.pushes != want.pushes {
+            return Err(format!(
+                "{}: the checkpoint scored the pushes `{}`; resume with the same --push",
+                a.checkpoint.display(),
+                self.pushes.join(" ")
             ));
         }
         if self.min_speed != a.min_speed {

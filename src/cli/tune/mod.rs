@@ -7,7 +7,7 @@
 mod checkpoint;
 mod problem;
 
-use super::run::{body_config, launch_speed, prepare};
+use super::run::{body_config, launch_speed, parse_pushes, prepare};
 use crate::tune::cmaes::{default_population, Cmaes, CmaesState};
 use crate::tune::schedule::{assist_at, perturbed};
 use checkpoint::{Checkpoint, Expected, FORMAT};
@@ -51,11 +51,18 @@ pub(crate) struct Args {
     /// slower does not pull the speed of the walk on the terrains that score it.
     #[arg(long, default_value = "")]
     survive: String,
-    /// Simulated time of a `--survive` rollout, s (default: `--duration`): the walk may be
+    /// Simulated time of a `--survive` or `--push` rollout, s (default: `--duration`): the walk may be
     /// asked to last longer on the terrains that score it than on those it must only
     /// survive, as a flat walk of 30 s and slopes of 20 s.
     #[arg(long)]
     survive_duration: Option<f64>,
+    /// A push to survive, `FORCE@TIME` as in `spinal run --push` (N forward, for 0.1 s from
+    /// TIME s); repeat for several. Each is a condition of its own, scored on the time walked
+    /// alone like `--survive`: the first of `--terrains`, from every launch, pushed once for
+    /// a `--survive-duration` rollout, so that the search prefers a gait that recovers from
+    /// being pushed over one that only repeats its own trajectory.
+    #[arg(long, value_name = "FORCE@TIME", allow_hyphen_values = true)]
+    push: Vec<String>,
     /// A speed floor, m/s, on the conditions of `--terrains`: a rollout whose mean speed is
     /// under it has the fraction it falls short added to its time-walked stage, as if it
     /// had stopped walking that much sooner, so that a search for a sturdier gait cannot
@@ -185,8 +192,10 @@ fn run_inner(a: &Args) -> Result<(), String> {
     let terrain_names = terrain_list(&a.terrains);
     let survive_names = terrain_list(&a.survive);
     // Checked on the parsed list: `--survive ,` names no condition either.
-    if a.survive_duration.is_some() && survive_names.is_empty() {
-        return Err("--survive-duration: there are no --survive conditions to apply it to".into());
+    if a.survive_duration.is_some() && survive_names.is_empty() && a.push.is_empty() {
+        return Err(
+            "--survive-duration: there are no --survive or --push conditions to apply it to".into(),
+        );
     }
     if terrain_names.is_empty() {
         return Err("--terrains: give at least one terrain".into());
@@ -203,6 +212,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
             terrains.push((parsed, only));
         }
     }
+    let pushes = parse_pushes(&a.push, survive_duration)?;
     let mut body = body_config(a.body.as_deref())?;
     if let Some(p) = a.fall_pitch {
         if !(p.is_finite() && p > 0.0 && p < 180.0) {
@@ -276,6 +286,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         bodies,
         duration: a.duration,
         survive_duration,
+        pushes,
         min_speed: a.min_speed,
         reference,
         worst: a.worst,
@@ -307,6 +318,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 terrains: &terrain_names,
                 survive: &survive_names,
                 survive_duration,
+                pushes: &a.push,
                 body: &body_id,
                 anneal,
             },
@@ -376,6 +388,14 @@ fn run_inner(a: &Args) -> Result<(), String> {
                 ", time walked alone on {} ({survive_duration} s)",
                 survive_names.join(",")
             )
+        } + &if a.push.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ", time walked alone on {} pushed by {} ({survive_duration} s)",
+                terrain_names[0],
+                a.push.join(", ")
+            )
         } + &a
             .min_speed
             .map_or_else(String::new, |v| format!(", speed floor {v} m/s"))
@@ -412,6 +432,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
             terrains: terrain_names.clone(),
             survive: survive_names.clone(),
             survive_duration: a.survive_duration,
+            pushes: a.push.clone(),
             min_speed: a.min_speed,
             launch_speeds: a.launch_speeds.clone(),
             perturb: a.perturb,
@@ -514,6 +535,9 @@ fn search_flags(file: &Path, a: &Args, seed: u64) -> String {
     }
     if let Some(d) = a.survive_duration {
         f += &format!(" --survive-duration {d}");
+    }
+    for p in &a.push {
+        f += &format!(" --push {p}");
     }
     if let Some(v) = a.min_speed {
         f += &format!(" --min-speed {v}");

@@ -2,7 +2,7 @@
 //! and its `--jitter` copies.
 
 use crate::sim::{
-    alternates, fictive_spikes, ClosedLoop, GaitMetrics, GaitReference, RunOptions, Summary,
+    alternates, fictive_spikes, ClosedLoop, GaitMetrics, GaitReference, Push, RunOptions, Summary,
 };
 use crate::tune::cost::{combine, Stages};
 use spinal_body::{BodyConfig, Terrain};
@@ -20,8 +20,10 @@ pub(super) struct Problem<'a> {
     /// The body once per launch speed.
     pub(super) bodies: Vec<BodyConfig>,
     pub(super) duration: f64,
-    /// Rollout length of the `--survive` conditions.
+    /// Rollout length of the `--survive` and `--push` conditions.
     pub(super) survive_duration: f64,
+    /// `--push`: each a condition scored on the time walked alone, the first terrain pushed.
+    pub(super) pushes: Vec<Push>,
     /// `--min-speed` on the scored conditions.
     pub(super) min_speed: Option<f64>,
     pub(super) reference: Option<GaitReference>,
@@ -57,8 +59,9 @@ impl Problem<'_> {
             .collect()
     }
 
-    /// Cost of one compiled candidate on one terrain from one launch; a loop that cannot be
-    /// built or diverges gets the worst cost of every stage.
+    /// Cost of one compiled candidate on one terrain from one launch, pushed or not; a loop
+    /// that cannot be built or diverges gets the worst cost of every stage.
+    #[allow(clippy::too_many_arguments)]
     fn rollout(
         &self,
         ck: &spinal_net::CompiledKernel,
@@ -66,6 +69,7 @@ impl Problem<'_> {
         body: &BodyConfig,
         terrain: &Terrain,
         survive_only: bool,
+        push: Option<Push>,
         assist: f64,
     ) -> f64 {
         let Ok(mut lp) = ClosedLoop::new(&ck.spec, wiring.clone(), body, terrain) else {
@@ -77,7 +81,8 @@ impl Problem<'_> {
         } else {
             self.duration
         };
-        let opts = RunOptions::scoring(duration);
+        let mut opts = RunOptions::scoring(duration);
+        opts.pushes.extend(push);
         let Ok(out) = lp.run(&opts, &mut |_| {}) else {
             return WORST.cost();
         };
@@ -129,11 +134,16 @@ impl Problem<'_> {
         let Ok(wiring) = crate::sim::Wiring::from_compiled(&ck) else {
             return WORST.cost();
         };
-        let costs: Vec<f64> = self
+        // The conditions: every terrain, then the first one pushed by each push.
+        let first = &self.terrains[0].0;
+        let conditions = self
             .terrains
             .iter()
-            .flat_map(|(t, s)| bodies.iter().map(move |b| (t, *s, b)))
-            .map(|(t, s, b)| self.rollout(&ck, &wiring, b, t, s, assist))
+            .map(|(t, s)| (t, *s, None))
+            .chain(self.pushes.iter().map(|&p| (first, true, Some(p))));
+        let costs: Vec<f64> = conditions
+            .flat_map(|(t, s, p)| bodies.iter().map(move |b| (t, s, p, b)))
+            .map(|(t, s, p, b)| self.rollout(&ck, &wiring, b, t, s, p, assist))
             .collect();
         combine(&costs, self.worst)
     }
