@@ -698,3 +698,28 @@ fn run_push_perturbs_the_walk() {
         assert_eq!(out.status.code(), Some(1), "--push {bad}");
     }
 }
+
+/// The copies of `--robustness` are pushed as the main run is: a push that topples the walk
+/// topples every copy near it, and robustness.json says what they were pushed with.
+#[test]
+fn run_robustness_copies_are_pushed_too() {
+    let copies = |push: &[&str]| {
+        let dir = tempfile::tempdir().unwrap();
+        let mut args = vec!["--duration", "3", "--robustness", "3"];
+        args.extend_from_slice(push);
+        run_biped_cli(dir.path(), &args);
+        let text = std::fs::read_to_string(dir.path().join("robustness.json")).unwrap();
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()
+    };
+    let calm = copies(&[]);
+    assert_eq!(calm["walked"], 3, "{calm}");
+    assert_eq!(calm["pushes"], serde_json::json!([]));
+    let pushed = copies(&["--push", "-2000@1"]);
+    assert_eq!(pushed["walked"], 0, "{pushed}");
+    assert_eq!(pushed["pushes"][0]["force_n"], -2000.0);
+    assert!(pushed["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|d| (1.0..2.5).contains(&d["walked_s"].as_f64().unwrap())));
+}

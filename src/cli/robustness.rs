@@ -6,7 +6,7 @@
 //! by the network's `sim { seed }`), and reports how many walk the whole time.
 
 use super::run::Prepared;
-use crate::sim::{ClosedLoop, RunOptions, Wiring};
+use crate::sim::{ClosedLoop, Push, RunOptions, Wiring};
 use crate::tune::cmaes::Xoshiro;
 use rayon::prelude::*;
 use spinal_body::{BodyConfig, Terrain};
@@ -40,6 +40,7 @@ fn run_one(
     body: &BodyConfig,
     terrain: &Terrain,
     duration: f64,
+    pushes: &[Push],
 ) -> Result<Draw, String> {
     let checked = p
         .front
@@ -49,7 +50,8 @@ fn run_one(
     let ck = spinal_net::compile_with(checked, values).map_err(|e| e.to_string())?;
     let wiring = Wiring::from_compiled(&ck).map_err(|e| e.to_string())?;
     let mut lp = ClosedLoop::new(&ck.spec, wiring, body, terrain).map_err(|e| e.to_string())?;
-    let opts = RunOptions::scoring(duration);
+    let mut opts = RunOptions::scoring(duration);
+    opts.pushes = pushes.to_vec();
     let out = lp.run(&opts, &mut |_| {}).map_err(|e| e.to_string())?;
     Ok(Draw {
         walked_s: out.walked_s,
@@ -79,6 +81,7 @@ pub(crate) fn robustness(
     body: &BodyConfig,
     terrain: &Terrain,
     duration: f64,
+    pushes: &[Push],
     n: usize,
     scale: f64,
     quiet: bool,
@@ -108,7 +111,7 @@ pub(crate) fn robustness(
     let outs: Vec<Draw> = values
         .par_iter()
         .map(|v| {
-            let d = run_one(p, v, body, terrain, duration);
+            let d = run_one(p, v, body, terrain, duration, pushes);
             bar.inc(1);
             d
         })
@@ -133,6 +136,10 @@ pub(crate) fn robustness(
     let json = serde_json::to_string_pretty(&serde_json::json!({
         "terrain": terrain.to_string(),
         "duration_s": duration,
+        "pushes": pushes
+            .iter()
+            .map(|p| serde_json::json!({"at_s": p.at_s, "duration_s": p.duration_s, "force_n": p.force_n}))
+            .collect::<Vec<_>>(),
         "scale": scale,
         "seed": seed,
         "copies": n,
@@ -143,8 +150,9 @@ pub(crate) fn robustness(
     .map_err(|e| e.to_string())?;
     crate::cli::write_atomic(&dir.join("robustness.json"), format!("{json}\n").as_bytes())?;
     eprintln!(
-        "robustness: {walked} of {n} copies with every tune(...) value moved by {} % of its range walked the {duration} s; median time up {median:.2} s",
-        scale * 100.0
+        "robustness: {walked} of {n} copies with every tune(...) value moved by {} % of its range walked the {duration} s{}; median time up {median:.2} s",
+        scale * 100.0,
+        if pushes.is_empty() { "" } else { ", pushed as the main run" }
     );
     Ok(())
 }

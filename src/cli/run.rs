@@ -37,8 +37,8 @@ pub(crate) struct Args {
     launch_speed: Option<f64>,
     /// Push the pelvis: `FORCE@TIME`, a horizontal force (N, forward positive) for 0.1 s
     /// from TIME (s); repeat for several pushes. How large a push the gait survives is a
-    /// measure of how stable it is. Pushes the main run only, not the runs of
-    /// `--entrainment` or `--robustness`.
+    /// measure of how stable it is. Pushes the main run and the copies of `--robustness`
+    /// (how many copies survive the push), not the runs of `--entrainment`.
     #[arg(long, value_name = "FORCE@TIME", allow_hyphen_values = true)]
     push: Vec<String>,
     /// The human gait reference (folder or CSV); default: $SPINAL_GAIT_REFERENCE or ../shared/gait-reference.
@@ -342,6 +342,7 @@ fn run_inner(a: &Args) -> Result<u8, String> {
             &body,
             &terrain,
             duration,
+            &pushes,
             a.robustness,
             a.robustness_scale,
             a.quiet,
