@@ -552,6 +552,44 @@ fn tune_scores_the_pushes_it_must_survive() {
     assert_eq!(code(&out), 0, "{}", stderr(&out));
 }
 
+/// `--max-stride-cv` charges a scored rollout the variability of its strides above the
+/// ceiling: the committed walk's strides differ by a few percent, so a ceiling of 0 costs its
+/// start more and one of 0.5 nothing.
+#[test]
+fn tune_charges_stride_variability_over_the_ceiling() {
+    let dir = tmp();
+    let ck = dir.path().join("ck.json").display().to_string();
+    let out_file = dir.path().join("tuned.snn").display().to_string();
+    let search = |extra: &[&str]| {
+        let mut v = vec!["--population", "4", "--duration", "6", "--seed", "2"];
+        v.extend_from_slice(extra);
+        spinal(&tune_args(&ck, &out_file, &v))
+    };
+    let start_cost = |extra: &[&str]| {
+        let out = search(&[extra, &["--generations", "1"]].concat());
+        assert_eq!(code(&out), 0, "{}", stderr(&out));
+        number_after(&stderr(&out), "start: cost ")
+    };
+    let free = start_cost(&[]);
+    assert_eq!(start_cost(&["--max-stride-cv", "0.5"]), free);
+    let strict = start_cost(&["--max-stride-cv", "0"]);
+    assert!(strict > free, "strict {strict}, free {free}");
+    let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
+    assert!(tuned.contains("--max-stride-cv 0"), "{tuned}");
+    let out = search(&["--generations", "2", "--max-stride-cv", "0.01", "--resume"]);
+    assert_eq!(code(&out), 1);
+    assert!(stderr(&out).contains("--max-stride-cv"), "{}", stderr(&out));
+    for bad in ["-0.1", "1", "NaN"] {
+        let out = search(&["--generations", "1", "--max-stride-cv", bad]);
+        assert_eq!(code(&out), 1, "{bad}");
+        assert!(
+            stderr(&out).contains(&format!("--max-stride-cv {bad}")),
+            "{}",
+            stderr(&out)
+        );
+    }
+}
+
 #[test]
 fn tune_writes_checks_and_resumes_only_the_same_search() {
     let dir = tmp();

@@ -368,6 +368,7 @@ fn run_writes_summary_and_trace_with_the_contract_fields() {
         "distance_m",
         "mean_speed_mps",
         "stride_period_s",
+        "stride_period_cv",
         "cadence_steps_per_min",
         "stance_fraction",
         "knee_peak_flexion_phase",

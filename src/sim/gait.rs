@@ -234,6 +234,10 @@ pub struct GaitMetrics {
     pub strides: usize,
     /// Mean stride period, s.
     pub stride_period_s: Option<f64>,
+    /// Stride-to-stride variability: the standard deviation of the stride periods over their
+    /// mean (needs two strides). A chaotic walk that merely stays up varies more than a
+    /// settled one; healthy adults' is a few percent.
+    pub stride_period_cv: Option<f64>,
     /// Steps per minute (two steps per stride).
     pub cadence_steps_per_min: Option<f64>,
     /// Mean stance fraction of the stride.
@@ -385,6 +389,11 @@ pub(crate) fn metrics(
     };
     m.strides = periods.len();
     m.stride_period_s = mean(&periods);
+    m.stride_period_cv = m.stride_period_s.filter(|_| periods.len() > 1).map(|mu| {
+        let var =
+            periods.iter().map(|p| (p - mu).powi(2)).sum::<f64>() / (periods.len() - 1) as f64;
+        var.sqrt() / mu
+    });
     m.cadence_steps_per_min = m.stride_period_s.map(|p| 120.0 / p);
     m.stance_fraction = mean(&stances);
     m.knee_peak_flexion_phase = mean(&knee_phases);
@@ -550,6 +559,45 @@ mod tests {
             (rms[1] - 2.0 * tent_rms).abs() < 0.02 * tent_rms,
             "{rms:?} vs {tent_rms}"
         );
+    }
+
+    /// One leg stepping with periods of 1.0 and 1.2 s in turn: the strike at 0 s is the
+    /// launch's own stance, the first stride (1.2 s) is dropped, the rest are 1.0, 1.2, 1.0,
+    /// 1.2: mean 1.1 s, sample standard deviation (0.04 / 3)^½ s.
+    #[test]
+    fn stride_variability_is_the_spread_of_the_periods() {
+        let alternating = |end_ms: usize| {
+            let mut c = log();
+            let mut tr = Trace::default();
+            let starts: Vec<f64> = (0..7)
+                .map(|i| 1.1 * i as f64 - 0.1 * (i % 2) as f64)
+                .collect();
+            for k in 0..=end_ms {
+                let t = k as f64 * 0.001;
+                let i = starts.partition_point(|&s| s <= t).saturating_sub(1);
+                let ph = t - starts[i];
+                let heel = if ph < 0.4 { 300.0 } else { 0.0 };
+                let toe = if (0.2..0.6).contains(&ph) { 300.0 } else { 0.0 };
+                c.observe(0, t, heel, toe);
+                if k % 10 == 0 {
+                    tr.time.push(t);
+                    tr.joint_angles.push([[0.0; 4]; 2]);
+                    tr.contacts.push([[heel, toe], [0.0; 2]]);
+                }
+            }
+            metrics(&c, &tr, None)
+        };
+        let m = alternating(6700);
+        assert_eq!(m.strides, 4, "{m:?}");
+        assert!((m.stride_period_s.unwrap() - 1.1).abs() < 2e-3, "{m:?}");
+        let cv = m.stride_period_cv.unwrap();
+        assert!((cv - (0.04_f64 / 3.0).sqrt() / 1.1).abs() < 2e-3, "{cv}");
+        // One stride (strikes at 1.0, 2.2 and 3.2 s, the first dropped) has no spread.
+        let one = alternating(3300);
+        assert_eq!((one.strides, one.stride_period_cv), (1, None), "{one:?}");
+        // Equal periods do not vary.
+        let (c, tr) = synthetic(6);
+        assert!(metrics(&c, &tr, None).stride_period_cv.unwrap() < 1e-3);
     }
 
     #[test]

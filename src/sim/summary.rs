@@ -72,6 +72,8 @@ pub struct Summary {
     pub strides: usize,
     /// Mean stride period, s.
     pub stride_period_s: Option<f64>,
+    /// Standard deviation of the stride periods over their mean: how settled the gait is.
+    pub stride_period_cv: Option<f64>,
     /// Steps per minute.
     pub cadence_steps_per_min: Option<f64>,
     /// Mean stance fraction of the stride.
@@ -156,6 +158,7 @@ impl Summary {
             .collect(),
             strides: m.strides,
             stride_period_s: m.stride_period_s,
+            stride_period_cv: m.stride_period_cv,
             cadence_steps_per_min: m.cadence_steps_per_min,
             stance_fraction: m.stance_fraction,
             knee_peak_flexion_phase: m.knee_peak_flexion_phase,

@@ -21,7 +21,9 @@
 //! A condition of `spinal tune --survive` scores the first stage alone
 //! ([`Stages::time_walked_only`]): it must be walked, at any speed and in any shape. With
 //! `spinal tune --min-speed` a scored condition slower than the floor also adds the
-//! fraction it falls short to the first stage ([`Stages::with_speed_floor`]).
+//! fraction it falls short to the first stage ([`Stages::with_speed_floor`]), and with
+//! `spinal tune --max-stride-cv` one whose stride periods vary more than the ceiling adds
+//! the excess ([`Stages::with_variability_ceiling`]).
 
 use crate::sim::{GaitMetrics, Outcome};
 
@@ -102,6 +104,23 @@ impl Stages {
         let short = ((floor - speed) / floor).max(0.0);
         Stages {
             survival: (self.survival + short).min(1.0),
+            ..self
+        }
+    }
+
+    /// `spinal tune --max-stride-cv`: the amount by which the rollout's stride-to-stride
+    /// variability (standard deviation of the periods over their mean) exceeds `ceiling` is
+    /// added to the time-walked stage (at most 1), so that one point of variability too many
+    /// costs as much as stopping 1 % of the rollout early; a rollout with fewer than two
+    /// strides cannot show a settled gait and gets the whole stage. A walk that merely stays
+    /// up is chaotic, its strides differ from one another, and its neighbours fall: its
+    /// variability is a graded sign of that long before any fall, where the time walked is
+    /// all or nothing.
+    #[must_use]
+    pub fn with_variability_ceiling(self, cv: Option<f64>, ceiling: f64) -> Stages {
+        let excess = cv.map_or(1.0, |cv| (cv - ceiling).max(0.0));
+        Stages {
+            survival: (self.survival + excess).min(1.0),
             ..self
         }
     }
@@ -277,6 +296,27 @@ mod tests {
         assert_eq!(
             s(0.9, 1.0, 1.0, 1.0, 1.0)
                 .with_speed_floor(0.0, 1.1)
+                .survival,
+            1.0
+        );
+    }
+
+    #[test]
+    fn stride_variability_over_the_ceiling_costs_like_time_not_walked() {
+        let walk = s(0.0, 0.12, 0.12, 0.3, 0.2);
+        // At or under the ceiling: unchanged.
+        assert_eq!(walk.with_variability_ceiling(Some(0.02), 0.02), walk);
+        assert_eq!(walk.with_variability_ceiling(Some(0.0), 0.02), walk);
+        // Three points over it: as if 3 % of the rollout had not been walked.
+        let irregular = walk.with_variability_ceiling(Some(0.05), 0.02);
+        assert!((irregular.survival - 0.03).abs() < 1e-12, "{irregular:?}");
+        assert_eq!(irregular.shape, walk.shape);
+        assert!(irregular.cost() > s(0.02, 1.0, 1.0, 1.0, 1.0).cost());
+        // No two strides to compare: the whole stage; never past its worst.
+        assert_eq!(walk.with_variability_ceiling(None, 0.02).survival, 1.0);
+        assert_eq!(
+            s(0.9, 1.0, 1.0, 1.0, 1.0)
+                .with_variability_ceiling(Some(0.5), 0.02)
                 .survival,
             1.0
         );

@@ -26,6 +26,9 @@ pub(super) struct Checkpoint {
     /// `--min-speed` (absent in checkpoints written before it existed: none).
     #[serde(default)]
     pub(super) min_speed: Option<f64>,
+    /// `--max-stride-cv` (absent in checkpoints written before it existed: none).
+    #[serde(default)]
+    pub(super) max_stride_cv: Option<f64>,
     /// `--launch-speeds` (empty: the body file's).
     #[serde(default)]
     pub(super) launch_speeds: Vec<f64>,
@@ -162,6 +165,14 @@ impl Checkpoint {
                 a.checkpoint.display(),
                 self.min_speed
                     .map_or_else(|| "none".to_string(), |v| format!("{v} m/s"))
+            ));
+        }
+        if self.max_stride_cv != a.max_stride_cv {
+            return Err(format!(
+                "{}: the checkpoint's stride variability ceiling was {}; resume with the same --max-stride-cv",
+                a.checkpoint.display(),
+                self.max_stride_cv
+                    .map_or_else(|| "none".to_string(), |v| v.to_string())
             ));
         }
         if !self.body.is_empty() && self.body != want.body {

@@ -67,8 +67,16 @@ pub(crate) struct Args {
     /// under it has the fraction it falls short added to its time-walked stage, as if it
     /// had stopped walking that much sooner, so that a search for a sturdier gait cannot
     /// buy it by walking slower (the distance stage alone weighs 100× less than a fall).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     min_speed: Option<f64>,
+    /// A ceiling on stride-to-stride variability on the conditions of `--terrains`: a
+    /// rollout whose stride periods vary more (standard deviation over mean, as
+    /// `stride_period_cv` in summary.json) adds the excess to its time-walked stage, so that
+    /// 0.01 over costs as much as stopping 1 % of the rollout early. A chaotic walk that
+    /// happens to stay up varies from stride to stride long before it falls; this lets a
+    /// search for a sturdier gait see that in short rollouts.
+    #[arg(long, allow_negative_numbers = true)]
+    max_stride_cv: Option<f64>,
     /// Launch speeds (m/s of the hip axis), comma-separated: every terrain is scored from
     /// each, so that a gait must settle from more than one initial state (default: the
     /// body file's).
@@ -163,6 +171,13 @@ fn run_inner(a: &Args) -> Result<(), String> {
     if let Some(v) = a.min_speed {
         if !(v.is_finite() && v > 0.0 && v <= 5.0) {
             return Err(format!("--min-speed {v}: must be a speed in (0, 5] m/s"));
+        }
+    }
+    if let Some(v) = a.max_stride_cv {
+        if !(v.is_finite() && (0.0..1.0).contains(&v)) {
+            return Err(format!(
+                "--max-stride-cv {v}: must be a fraction in [0, 1), e.g. 0.02"
+            ));
         }
     }
     if !(a.sigma.is_finite() && a.sigma > 0.0 && a.sigma <= 1.0) {
@@ -288,6 +303,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         survive_duration,
         pushes,
         min_speed: a.min_speed,
+        max_stride_cv: a.max_stride_cv,
         reference,
         worst: a.worst,
         offsets: jitter_offsets(a.jitter, a.jitter_scale, tun.len(), seed),
@@ -399,6 +415,8 @@ fn run_inner(a: &Args) -> Result<(), String> {
         } + &a
             .min_speed
             .map_or_else(String::new, |v| format!(", speed floor {v} m/s"))
+            + &a.max_stride_cv
+                .map_or_else(String::new, |v| format!(", stride variability ceiling {v}"))
     );
     let started = Instant::now();
     while es.state().generation < a.generations {
@@ -434,6 +452,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
             survive_duration: a.survive_duration,
             pushes: a.push.clone(),
             min_speed: a.min_speed,
+            max_stride_cv: a.max_stride_cv,
             launch_speeds: a.launch_speeds.clone(),
             perturb: a.perturb,
             worst: a.worst,
@@ -541,6 +560,9 @@ fn search_flags(file: &Path, a: &Args, seed: u64) -> String {
     }
     if let Some(v) = a.min_speed {
         f += &format!(" --min-speed {v}");
+    }
+    if let Some(v) = a.max_stride_cv {
+        f += &format!(" --max-stride-cv {v}");
     }
     if let Some(body) = &a.body {
         f += &format!(" --body {}", body.display());

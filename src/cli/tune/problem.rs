@@ -26,6 +26,8 @@ pub(super) struct Problem<'a> {
     pub(super) pushes: Vec<Push>,
     /// `--min-speed` on the scored conditions.
     pub(super) min_speed: Option<f64>,
+    /// `--max-stride-cv` on the scored conditions.
+    pub(super) max_stride_cv: Option<f64>,
     pub(super) reference: Option<GaitReference>,
     /// Neurons that must alternate with the afferents silent (`--alternate`).
     pub(super) alternate: Option<(NeuronId, NeuronId)>,
@@ -96,14 +98,16 @@ impl Problem<'_> {
         );
         let stages = Stages::of(&out, &gait, duration);
         if survive_only {
-            stages.time_walked_only().cost()
-        } else if let Some(floor) = self.min_speed {
-            stages
-                .with_speed_floor(crate::tune::cost::mean_speed(&out, duration), floor)
-                .cost()
-        } else {
-            stages.cost()
+            return stages.time_walked_only().cost();
         }
+        let mut stages = stages;
+        if let Some(floor) = self.min_speed {
+            stages = stages.with_speed_floor(crate::tune::cost::mean_speed(&out, duration), floor);
+        }
+        if let Some(ceiling) = self.max_stride_cv {
+            stages = stages.with_variability_ceiling(gait.stride_period_cv, ceiling);
+        }
+        stages.cost()
     }
 
     /// Mean cost of the candidate's `--jitter` copies ([`Problem::copy_cost`]).
