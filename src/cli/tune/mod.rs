@@ -11,7 +11,7 @@ use super::run::{body_config, launch_speed, parse_pushes, prepare};
 use crate::tune::cmaes::{default_population, Cmaes, CmaesState};
 use crate::tune::schedule::{assist_at, perturbed};
 use checkpoint::{Checkpoint, Expected, FORMAT};
-use problem::{jitter_offsets, terrain_list, Problem, WORST};
+use problem::{jitter_offsets, terrain_list, Condition, Problem, WORST};
 use rayon::prelude::*;
 use spinal_body::{BodyConfig, Terrain};
 use spinal_kernel::NeuronId;
@@ -215,19 +215,19 @@ fn run_inner(a: &Args) -> Result<(), String> {
     if terrain_names.is_empty() {
         return Err("--terrains: give at least one terrain".into());
     }
-    let mut terrains = Vec::new();
-    for (flag, names, only) in [
-        ("--terrains", &terrain_names, false),
-        ("--survive", &survive_names, true),
-    ] {
-        for t in names {
-            let parsed = t
-                .parse::<Terrain>()
-                .map_err(|e| format!("{flag} {t}: {e}"))?;
-            terrains.push((parsed, only));
-        }
-    }
-    let pushes = parse_pushes(&a.push, survive_duration)?;
+    let parse = |flag: &str, names: &[String]| -> Result<Vec<Terrain>, String> {
+        names
+            .iter()
+            .map(|t| t.parse::<Terrain>().map_err(|e| format!("{flag} {t}: {e}")))
+            .collect()
+    };
+    let scored = parse("--terrains", &terrain_names)?;
+    let survived = parse("--survive", &survive_names)?;
+    let conditions = Condition::all(
+        &scored,
+        &survived,
+        &parse_pushes(&a.push, survive_duration)?,
+    );
     let mut body = body_config(a.body.as_deref())?;
     if let Some(p) = a.fall_pitch {
         if !(p.is_finite() && p > 0.0 && p < 180.0) {
@@ -297,11 +297,10 @@ fn run_inner(a: &Args) -> Result<(), String> {
         factors,
         lo: tun.iter().map(|t| t.lo).collect(),
         hi: tun.iter().map(|t| t.hi).collect(),
-        terrains,
+        conditions,
         bodies,
         duration: a.duration,
         survive_duration,
-        pushes,
         min_speed: a.min_speed,
         max_stride_cv: a.max_stride_cv,
         reference,

@@ -15,15 +15,13 @@ pub(super) struct Problem<'a> {
     pub(super) hi: Vec<f64>,
     /// The unit factor each value is written in ([`spinal_net::as_written`]).
     pub(super) factors: Vec<f64>,
-    /// Every condition's terrain, and whether it scores the time walked alone (`--survive`).
-    pub(super) terrains: Vec<(Terrain, bool)>,
+    /// Every condition a candidate is rolled out in, from each launch.
+    pub(super) conditions: Vec<Condition>,
     /// The body once per launch speed.
     pub(super) bodies: Vec<BodyConfig>,
     pub(super) duration: f64,
     /// Rollout length of the `--survive` and `--push` conditions.
     pub(super) survive_duration: f64,
-    /// `--push`: each a condition scored on the time walked alone, the first terrain pushed.
-    pub(super) pushes: Vec<Push>,
     /// `--min-speed` on the scored conditions.
     pub(super) min_speed: Option<f64>,
     /// `--max-stride-cv` on the scored conditions.
@@ -36,6 +34,38 @@ pub(super) struct Problem<'a> {
     /// `--jitter`: offsets (in the unit cube) of the copies a candidate is scored as; the
     /// first is zero.
     pub(super) offsets: Vec<Vec<f64>>,
+}
+
+/// One condition of the search: a terrain, whether only the time walked on it counts
+/// (`--survive`, `--push`), and a push.
+pub(super) struct Condition {
+    pub(super) terrain: Terrain,
+    pub(super) survive_only: bool,
+    pub(super) push: Option<Push>,
+}
+
+impl Condition {
+    /// The conditions of `--terrains`, then of `--survive`, then the first terrain pushed by
+    /// each `--push`.
+    pub(super) fn all(scored: &[Terrain], survive: &[Terrain], pushes: &[Push]) -> Vec<Condition> {
+        let plain = |survive_only| {
+            move |t: &Terrain| Condition {
+                terrain: t.clone(),
+                survive_only,
+                push: None,
+            }
+        };
+        let mut all: Vec<Condition> = scored.iter().map(plain(false)).collect();
+        all.extend(survive.iter().map(plain(true)));
+        if let Some(first) = scored.first() {
+            all.extend(pushes.iter().map(|&p| Condition {
+                terrain: first.clone(),
+                survive_only: true,
+                push: Some(p),
+            }));
+        }
+        all
+    }
 }
 
 /// Seconds of the network alone in which `--alternate` looks for the rhythm.
@@ -61,30 +91,28 @@ impl Problem<'_> {
             .collect()
     }
 
-    /// Cost of one compiled candidate on one terrain from one launch, pushed or not; a loop
-    /// that cannot be built or diverges gets the worst cost of every stage.
-    #[allow(clippy::too_many_arguments)]
+    /// Cost of one compiled candidate in one condition from one launch; a loop that cannot
+    /// be built or diverges gets the worst cost of every stage.
     fn rollout(
         &self,
         ck: &spinal_net::CompiledKernel,
         wiring: &crate::sim::Wiring,
         body: &BodyConfig,
-        terrain: &Terrain,
-        survive_only: bool,
-        push: Option<Push>,
+        condition: &Condition,
         assist: f64,
     ) -> f64 {
-        let Ok(mut lp) = ClosedLoop::new(&ck.spec, wiring.clone(), body, terrain) else {
+        let Ok(mut lp) = ClosedLoop::new(&ck.spec, wiring.clone(), body, &condition.terrain) else {
             return WORST.cost();
         };
         lp.set_pitch_assist(assist);
+        let survive_only = condition.survive_only;
         let duration = if survive_only {
             self.survive_duration
         } else {
             self.duration
         };
         let mut opts = RunOptions::scoring(duration);
-        opts.pushes.extend(push);
+        opts.pushes.extend(condition.push);
         let Ok(out) = lp.run(&opts, &mut |_| {}) else {
             return WORST.cost();
         };
@@ -138,16 +166,11 @@ impl Problem<'_> {
         let Ok(wiring) = crate::sim::Wiring::from_compiled(&ck) else {
             return WORST.cost();
         };
-        // The conditions: every terrain, then the first one pushed by each push.
-        let first = &self.terrains[0].0;
-        let conditions = self
-            .terrains
+        let costs: Vec<f64> = self
+            .conditions
             .iter()
-            .map(|(t, s)| (t, *s, None))
-            .chain(self.pushes.iter().map(|&p| (first, true, Some(p))));
-        let costs: Vec<f64> = conditions
-            .flat_map(|(t, s, p)| bodies.iter().map(move |b| (t, s, p, b)))
-            .map(|(t, s, p, b)| self.rollout(&ck, &wiring, b, t, s, p, assist))
+            .flat_map(|c| bodies.iter().map(move |b| (c, b)))
+            .map(|(c, b)| self.rollout(&ck, &wiring, b, c, assist))
             .collect();
         combine(&costs, self.worst)
     }
