@@ -401,6 +401,61 @@ fn number_after(err: &str, tag: &str) -> f64 {
     rest.split_whitespace().next().unwrap().parse().unwrap()
 }
 
+/// A small search of networks/biped.snn (population 4, seed 2, rollouts of `duration`
+/// seconds) with its checkpoint and output in a folder of its own.
+struct SmallSearch {
+    _dir: tempfile::TempDir,
+    ck: String,
+    out: String,
+    duration: &'static str,
+}
+
+impl SmallSearch {
+    fn new(duration: &'static str) -> SmallSearch {
+        let dir = tmp();
+        let ck = dir.path().join("ck.json").display().to_string();
+        let out = dir.path().join("tuned.snn").display().to_string();
+        SmallSearch {
+            _dir: dir,
+            ck,
+            out,
+            duration,
+        }
+    }
+
+    fn run(&self, extra: &[&str]) -> Output {
+        let mut v = vec![
+            "--population",
+            "4",
+            "--duration",
+            self.duration,
+            "--seed",
+            "2",
+        ];
+        v.extend_from_slice(extra);
+        spinal(&tune_args(&self.ck, &self.out, &v))
+    }
+
+    /// The cost of the start of a one-generation search with `extra`.
+    fn start_cost(&self, extra: &[&str]) -> f64 {
+        let out = self.run(&[extra, &["--generations", "1"]].concat());
+        assert_eq!(code(&out), 0, "{}", stderr(&out));
+        number_after(&stderr(&out), "start: cost ")
+    }
+
+    /// The tuned file's text.
+    fn tuned(&self) -> String {
+        std::fs::read_to_string(&self.out).expect("tuned file written")
+    }
+
+    /// Asserts that the search with `extra` is refused (exit 1) naming `what`.
+    fn refuses(&self, extra: &[&str], what: &str) {
+        let out = self.run(extra);
+        assert_eq!(code(&out), 1, "{extra:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains(what), "{extra:?}: {}", stderr(&out));
+    }
+}
+
 /// The closed loop is chaotic: the tuned file must hold exactly the values the search
 /// scored, or it walks differently from what the search reported.
 #[test]
@@ -467,37 +522,21 @@ fn tune_output_is_never_worse_than_its_start() {
 /// its launch height, so under those limits its start falls within the first second.
 #[test]
 fn tune_scores_against_the_stricter_fall_it_is_given() {
-    let dir = tmp();
-    let ck = dir.path().join("ck.json").display().to_string();
-    let out_file = dir.path().join("tuned.snn").display().to_string();
-    let search = |extra: &[&str]| {
-        let mut v = vec!["--population", "4", "--duration", "1", "--seed", "2"];
-        v.extend_from_slice(extra);
-        spinal(&tune_args(&ck, &out_file, &v))
-    };
-    let out = search(&["--generations", "1"]);
-    assert_eq!(code(&out), 0, "{}", stderr(&out));
-    let loose = number_after(&stderr(&out), "start: cost ");
+    let search = SmallSearch::new("1");
+    let loose = search.start_cost(&[]);
     let cases: [(&str, &str, &str, &[&str]); 2] = [
         ("--fall-pitch", "5", "6", &["0", "NaN", "200"]),
         ("--fall-height", "0.99", "0.98", &["0", "1", "NaN", "1.5"]),
     ];
     for (flag, strict_limit, other_limit, bad) in cases {
-        let out = search(&["--generations", "1", flag, strict_limit]);
-        assert_eq!(code(&out), 0, "{}", stderr(&out));
-        let strict = number_after(&stderr(&out), "start: cost ");
+        let strict = search.start_cost(&[flag, strict_limit]);
         assert!(strict > loose, "{flag}: strict {strict} loose {loose}");
-        let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
+        let tuned = search.tuned();
         assert!(tuned.contains(&format!("{flag} {strict_limit}")), "{tuned}");
         // Resuming under another limit is another search.
-        let out = search(&["--generations", "2", flag, other_limit, "--resume"]);
-        assert_eq!(code(&out), 1);
-        assert!(stderr(&out).contains(flag), "{}", stderr(&out));
+        search.refuses(&["--generations", "2", flag, other_limit, "--resume"], flag);
         for b in bad {
-            let out = search(&["--generations", "1", flag, b]);
-            assert_eq!(code(&out), 1, "{flag} {b}");
-            let err = stderr(&out);
-            assert!(err.contains(&format!("{flag} {b}")), "{err}");
+            search.refuses(&["--generations", "1", flag, b], &format!("{flag} {b}"));
         }
     }
 }
@@ -507,49 +546,28 @@ fn tune_scores_against_the_stricter_fall_it_is_given() {
 /// its start the time it no longer walks.
 #[test]
 fn tune_scores_the_pushes_it_must_survive() {
-    let dir = tmp();
-    let ck = dir.path().join("ck.json").display().to_string();
-    let out_file = dir.path().join("tuned.snn").display().to_string();
-    let search = |extra: &[&str]| {
-        let mut v = vec!["--population", "4", "--duration", "1", "--seed", "2"];
-        v.extend_from_slice(extra);
-        spinal(&tune_args(&ck, &out_file, &v))
-    };
-    let start_cost = |extra: &[&str]| {
-        let out = search(&[extra, &["--generations", "1"]].concat());
-        assert_eq!(code(&out), 0, "{}", stderr(&out));
-        number_after(&stderr(&out), "start: cost ")
-    };
-    let unpushed = start_cost(&["--survive", "flat"]);
-    assert_eq!(start_cost(&["--push", "0@0.2"]), unpushed);
-    let toppled = start_cost(&["--push", "-2000@0.2"]);
+    let search = SmallSearch::new("1");
+    let unpushed = search.start_cost(&["--survive", "flat"]);
+    assert_eq!(search.start_cost(&["--push", "0@0.2"]), unpushed);
+    let toppled = search.start_cost(&["--push", "-2000@0.2"]);
     assert!(toppled > unpushed, "pushed {toppled}, unpushed {unpushed}");
-    let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
+    let tuned = search.tuned();
     assert!(tuned.contains("--push -2000@0.2"), "{tuned}");
     // Resuming with another push is another search.
-    let out = search(&["--generations", "2", "--push", "-1000@0.2", "--resume"]);
-    assert_eq!(code(&out), 1);
-    assert!(stderr(&out).contains("--push"), "{}", stderr(&out));
+    search.refuses(
+        &["--generations", "2", "--push", "-1000@0.2", "--resume"],
+        "--push",
+    );
     // A push after the rollout's end, or no force, is refused before any rollout.
     for bad in ["100@1.5", "x@0.2", "100"] {
-        let out = search(&["--generations", "1", "--push", bad]);
-        assert_eq!(code(&out), 1, "{bad}");
-        assert!(
-            stderr(&out).contains(&format!("--push {bad}")),
-            "{}",
-            stderr(&out)
+        search.refuses(
+            &["--generations", "1", "--push", bad],
+            &format!("--push {bad}"),
         );
     }
     // The rollout length of pushes is `--survive-duration`.
-    let out = search(&[
-        "--generations",
-        "1",
-        "--push",
-        "100@1.5",
-        "--survive-duration",
-        "2",
-    ]);
-    assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let later = ["--push", "100@1.5", "--survive-duration", "2"];
+    assert!(search.start_cost(&later).is_finite());
 }
 
 /// `--max-stride-cv` charges a scored rollout the variability of its strides above the
@@ -557,35 +575,21 @@ fn tune_scores_the_pushes_it_must_survive() {
 /// start more and one of 0.5 nothing.
 #[test]
 fn tune_charges_stride_variability_over_the_ceiling() {
-    let dir = tmp();
-    let ck = dir.path().join("ck.json").display().to_string();
-    let out_file = dir.path().join("tuned.snn").display().to_string();
-    let search = |extra: &[&str]| {
-        let mut v = vec!["--population", "4", "--duration", "6", "--seed", "2"];
-        v.extend_from_slice(extra);
-        spinal(&tune_args(&ck, &out_file, &v))
-    };
-    let start_cost = |extra: &[&str]| {
-        let out = search(&[extra, &["--generations", "1"]].concat());
-        assert_eq!(code(&out), 0, "{}", stderr(&out));
-        number_after(&stderr(&out), "start: cost ")
-    };
-    let free = start_cost(&[]);
-    assert_eq!(start_cost(&["--max-stride-cv", "0.5"]), free);
-    let strict = start_cost(&["--max-stride-cv", "0"]);
+    let search = SmallSearch::new("6");
+    let free = search.start_cost(&[]);
+    assert_eq!(search.start_cost(&["--max-stride-cv", "0.5"]), free);
+    let strict = search.start_cost(&["--max-stride-cv", "0"]);
     assert!(strict > free, "strict {strict}, free {free}");
-    let tuned = std::fs::read_to_string(&out_file).expect("tuned file written");
+    let tuned = search.tuned();
     assert!(tuned.contains("--max-stride-cv 0"), "{tuned}");
-    let out = search(&["--generations", "2", "--max-stride-cv", "0.01", "--resume"]);
-    assert_eq!(code(&out), 1);
-    assert!(stderr(&out).contains("--max-stride-cv"), "{}", stderr(&out));
+    search.refuses(
+        &["--generations", "2", "--max-stride-cv", "0.01", "--resume"],
+        "--max-stride-cv",
+    );
     for bad in ["-0.1", "1", "NaN"] {
-        let out = search(&["--generations", "1", "--max-stride-cv", bad]);
-        assert_eq!(code(&out), 1, "{bad}");
-        assert!(
-            stderr(&out).contains(&format!("--max-stride-cv {bad}")),
-            "{}",
-            stderr(&out)
+        search.refuses(
+            &["--generations", "1", "--max-stride-cv", bad],
+            &format!("--max-stride-cv {bad}"),
         );
     }
 }
