@@ -633,9 +633,27 @@ fn tune_writes_checks_and_resumes_only_the_same_search() {
         "{tuned}"
     );
     assert_eq!(code(&spinal(&["check", &out_file])), 0);
+    // Each generation is a record of the checkpoint, drawn beside it.
+    let history = || {
+        let text = std::fs::read_to_string(&ck).expect("checkpoint written");
+        let v: serde_json::Value = serde_json::from_str(&text).expect("checkpoint is JSON");
+        v["history"].as_array().expect("a history").clone()
+    };
+    assert_eq!(history().len(), 2);
+    let plot = std::path::Path::new(&ck).with_extension("svg");
+    let svg = std::fs::read_to_string(&plot).expect("progress plot written");
+    assert!(svg.contains("cost by generation") && svg.contains("best so far"));
     // The same search goes on; another one is refused, naming what differs.
     let out = with(&["--generations", "3", "--resume"]);
     assert_eq!(code(&out), 0, "{}", stderr(&out));
+    let h = history();
+    let generations: Vec<u64> = h
+        .iter()
+        .map(|g| g["generation"].as_u64().unwrap())
+        .collect();
+    assert_eq!(generations, [1, 2, 3]);
+    // Generation 1 was assisted (`--anneal 1`): no unaided best yet.
+    assert!(h[0]["best"].is_null() && h[2]["best"].is_f64(), "{h:?}");
     // Resuming with one argument of `base` changed is refused, naming the option.
     let refused = |from: &str, to: &str, option: &str| {
         let mut other: Vec<&str> = base.to_vec();

@@ -2,6 +2,7 @@
 //! must have in common with it.
 
 use super::problem::jitter_key;
+use super::progress::Generation;
 use super::Args;
 use crate::tune::cmaes::CmaesState;
 use serde::{Deserialize, Serialize};
@@ -55,6 +56,9 @@ pub(super) struct Checkpoint {
     pub(super) anneal: u64,
     /// Wall time spent so far, s (over all sessions of this search).
     pub(super) wall_s: f64,
+    /// One record a generation (empty in checkpoints written before it was kept).
+    #[serde(default)]
+    pub(super) history: Vec<Generation>,
     pub(super) cmaes: CmaesState,
 }
 

@@ -1,11 +1,13 @@
 //! `spinal tune FILE`: CMA-ES over the network's `tune(...)` parameters, each scaled to
 //! `[0, 1]` over its bounds; rollouts run in parallel (rayon) and stop at a fall; the
-//! state is checkpointed atomically after every generation (`--resume` goes on from it);
+//! state is checkpointed atomically after every generation (`--resume` goes on from it),
+//! with a record of each generation, drawn beside it as `CHECKPOINT.svg`;
 //! the best values are written into a copy of the network file (`-o`), with a header
 //! comment recording the command, seed, evaluations and wall time.
 
 mod checkpoint;
 mod problem;
+mod progress;
 
 use super::run::{body_config, launch_speed, parse_pushes, prepare};
 use crate::tune::cmaes::{default_population, Cmaes, CmaesState};
@@ -318,7 +320,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         crate::cli::check_writable_dir(crate::cli::parent_dir(path))?;
     }
 
-    let (mut es, mut wall_before) = if a.resume {
+    let (mut es, mut wall_before, mut history) = if a.resume {
         let ck = Checkpoint::read(&a.checkpoint)?;
         // Without --anneal a resumed search keeps its own schedule (its default was half
         // of the --generations it started with).
@@ -343,6 +345,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         (
             Cmaes::from_state(ck.cmaes).map_err(|e| format!("{}: {e}", a.checkpoint.display()))?,
             ck.wall_s,
+            ck.history,
         )
     } else {
         let x0: Vec<f64> = tun
@@ -368,7 +371,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
             eprintln!("start: cost {c:.3}");
             es.consider(&x0, c);
         }
-        (es, 0.0)
+        (es, 0.0, Vec::new())
     };
 
     let pool = rayon::ThreadPoolBuilder::new()
@@ -442,6 +445,13 @@ fn run_inner(a: &Args) -> Result<(), String> {
             es.forget_best();
         }
         let wall = wall_before + started.elapsed().as_secs_f64();
+        history.push(progress::Generation {
+            generation: es.state().generation,
+            best: es.best().map(|b| b.cost),
+            generation_best: gen_best,
+            sigma: es.state().sigma,
+            wall_s: wall,
+        });
         let ck = Checkpoint {
             format: FORMAT.into(),
             network_hash: hash.clone(),
@@ -462,10 +472,16 @@ fn run_inner(a: &Args) -> Result<(), String> {
             assist: a.assist,
             anneal,
             wall_s: wall,
+            history: history.clone(),
             cmaes: es.state().clone(),
         };
         let json = serde_json::to_string_pretty(&ck).map_err(|e| e.to_string())?;
         crate::cli::write_atomic(&a.checkpoint, json.as_bytes())?;
+        let title = format!("spinal tune {}: cost by generation", a.file.display());
+        crate::cli::write_atomic(
+            &progress::plot_path(&a.checkpoint),
+            progress::progress_svg(&title, &history).as_bytes(),
+        )?;
         let best = es.best().map_or(f64::INFINITY, |b| b.cost);
         bar.set_message(format!(
             "best {best:.2} (this gen {gen_best:.2}, {worst} unbuildable or arrhythmic, sigma {:.3}, assist {assist:.0})",
