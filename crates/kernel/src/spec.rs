@@ -357,6 +357,20 @@ pub enum Transfer {
         /// Current inside the window (A).
         gain: f64,
     },
+    /// `I = gain` during the first `width` of every `period` counted from `lo`, while
+    /// `lo ≤ x ≤ hi`; 0 otherwise. Of the clock: a train of current pulses.
+    Pulses {
+        /// Start of the train, in units of `x`.
+        lo: f64,
+        /// End of the train, in units of `x`, ≥ `lo`.
+        hi: f64,
+        /// Period, in units of `x`, > 0.
+        period: f64,
+        /// Pulse width, in units of `x`, in `(0, period]`.
+        width: f64,
+        /// Current during a pulse (A).
+        gain: f64,
+    },
 }
 
 /// An output: the caller reads the membrane potential (V) of `neuron` (the spike peak on a
@@ -417,6 +431,19 @@ impl Transfer {
             Transfer::Sigmoid { max, mid, slope } => max / (1.0 + (-slope * (x - mid)).exp()),
             Transfer::Window { lo, hi, gain } => {
                 if x >= lo && x <= hi {
+                    gain
+                } else {
+                    0.0
+                }
+            }
+            Transfer::Pulses {
+                lo,
+                hi,
+                period,
+                width,
+                gain,
+            } => {
+                if x >= lo && x <= hi && (x - lo).rem_euclid(period) < width {
                     gain
                 } else {
                     0.0

@@ -244,6 +244,32 @@ pub(crate) fn validate(spec: &NetworkSpec) -> Result<(), SpecError> {
                 c.finite("transfer.mid", mid)?;
                 c.finite("transfer.slope", slope)?;
             }
+            Transfer::Pulses {
+                lo,
+                hi,
+                period,
+                width,
+                gain,
+            } => {
+                for (what, v) in [
+                    ("transfer.lo", lo),
+                    ("transfer.hi", hi),
+                    ("transfer.period", period),
+                    ("transfer.width", width),
+                    ("transfer.gain", gain),
+                ] {
+                    c.finite(what, v)?;
+                }
+                for (what, v, min, max) in [
+                    ("transfer.hi", hi, lo, f64::INFINITY),
+                    ("transfer.period", period, f64::MIN_POSITIVE, f64::INFINITY),
+                    ("transfer.width", width, f64::MIN_POSITIVE, period),
+                ] {
+                    if !(min..=max).contains(&v) {
+                        return Err(c.err(what, Problem::OutOfRange { value: v, min, max }));
+                    }
+                }
+            }
             Transfer::Window { lo, hi, gain } => {
                 c.finite("transfer.lo", lo)?;
                 c.finite("transfer.hi", hi)?;

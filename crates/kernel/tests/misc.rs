@@ -502,3 +502,46 @@ fn a_clock_input_is_a_pulse_on_the_steps_inside_its_window() {
     k.reset();
     assert_eq!(on(&mut k), (10..=20).collect::<Vec<u64>>());
 }
+
+/// `pulses` of the clock: on during the first `width` of every `period` from `lo`, within
+/// `[lo, hi]`. Steps of 0.1 ms; a train from 1 ms to 5.5 ms, 2 ms period, 0.5 ms pulses (the
+/// edges placed between steps, away from rounding): on at steps 10..=14, 30..=34, 50..=54.
+#[test]
+fn a_clock_pulse_train_is_on_the_first_width_of_every_period() {
+    let dt = 1e-4;
+    let mut s = net(dt);
+    s.neurons = vec![passive(10e-9, 1e-6, -60e-3)];
+    let train = |width: f64| Transfer::Pulses {
+        lo: 0.95e-3,
+        hi: 5.45e-3,
+        period: 2e-3,
+        width,
+        gain: 5e-9,
+    };
+    s.inputs = vec![InputSpec {
+        neuron: NeuronId(0),
+        source: spinal_kernel::InputSource::Clock,
+        transfer: train(0.5e-3),
+    }];
+    let mut k = Kernel::new(&s).unwrap();
+    let on: Vec<u64> = (0..80u64)
+        .filter(|_| {
+            k.step().unwrap();
+            k.input_current(InputId(0)) > 0.0
+        })
+        .collect();
+    let want: Vec<u64> = [10..=14, 30..=34, 50..=54].into_iter().flatten().collect();
+    assert_eq!(on, want);
+    // A width past the period, no width, or no period, is refused.
+    let no_period = Transfer::Pulses {
+        lo: 0.0,
+        hi: 1.0,
+        period: 0.0,
+        width: 0.0,
+        gain: 1e-9,
+    };
+    for bad in [train(2.5e-3), train(0.0), no_period] {
+        s.inputs[0].transfer = bad;
+        assert!(Kernel::new(&s).is_err(), "{bad:?}");
+    }
+}

@@ -175,6 +175,19 @@ fn kernel_transfer(t: &Transfer) -> k::Transfer {
     match *t {
         Transfer::Linear { gain, offset } => k::Transfer::Linear { gain, offset },
         Transfer::Window { lo, hi, gain } => k::Transfer::Window { lo, hi, gain },
+        Transfer::Pulses {
+            lo,
+            hi,
+            period,
+            width,
+            gain,
+        } => k::Transfer::Pulses {
+            lo,
+            hi,
+            period,
+            width,
+            gain,
+        },
         Transfer::Sigmoid { max, mid, slope } => k::Transfer::Sigmoid { max, mid, slope },
     }
 }

@@ -564,14 +564,17 @@ pub enum TransferKind {
     Sigmoid,
     /// `gain` while `lo ≤ x ≤ hi`, else 0.
     Window,
+    /// `gain` during the first `width` of every `period` from `lo`, while `lo ≤ x ≤ hi`.
+    Pulses,
 }
 
 impl TransferKind {
     /// Every kind.
-    pub const ALL: [TransferKind; 3] = [
+    pub const ALL: [TransferKind; 4] = [
         TransferKind::Linear,
         TransferKind::Sigmoid,
         TransferKind::Window,
+        TransferKind::Pulses,
     ];
 
     /// The keyword (`linear`).
@@ -581,6 +584,7 @@ impl TransferKind {
             TransferKind::Linear => "linear",
             TransferKind::Sigmoid => "sigmoid",
             TransferKind::Window => "window",
+            TransferKind::Pulses => "pulses",
         }
     }
 

@@ -14,6 +14,7 @@ mod ranges;
 mod reach;
 mod sign;
 mod timing;
+mod transfer;
 
 use crate::graph::{CtxId, CtxKind, Network};
 use spinal_syntax::diag::{Code, Diagnostic, Diagnostics};
@@ -48,6 +49,7 @@ pub fn check(net: Network) -> Result<CheckedNetwork, Diagnostics> {
     ranges::check(&net, &mut e);
     timing::check(&net, &mut e);
     body::check(&net, &mut e);
+    transfer::check(&net, &mut e);
     // After lowering errors some values are defaults and some entities are missing:
     // signs and connectivity would only report consequences of those errors.
     if !net.had_errors {

@@ -232,6 +232,20 @@ pub(crate) enum Transfer {
         /// y.
         gain: f64,
     },
+    /// `y = gain` during the first `width` of every `period` from `lo`, while
+    /// `lo <= x <= hi`; else 0: a pulse train (of the clock, a repetitive stimulus).
+    Pulses {
+        /// x.
+        lo: f64,
+        /// x.
+        hi: f64,
+        /// x.
+        period: f64,
+        /// x.
+        width: f64,
+        /// y.
+        gain: f64,
+    },
     /// `y = max / (1 + exp(-slope (x - mid)))`.
     Sigmoid {
         /// y.
@@ -259,6 +273,7 @@ impl Transfer {
         match self {
             Transfer::Linear { .. } => "linear",
             Transfer::Window { .. } => "window",
+            Transfer::Pulses { .. } => "pulses",
             Transfer::Sigmoid { .. } => "sigmoid",
         }
     }
@@ -270,6 +285,13 @@ impl Transfer {
         match name {
             "linear" => Some(&[("gain", YPerX, false), ("offset", Y, true)]),
             "window" => Some(&[("lo", X, false), ("hi", X, false), ("gain", Y, false)]),
+            "pulses" => Some(&[
+                ("lo", X, false),
+                ("hi", X, false),
+                ("period", X, false),
+                ("width", X, false),
+                ("gain", Y, false),
+            ]),
             "sigmoid" => Some(&[("max", Y, false), ("mid", X, false), ("slope", PerX, false)]),
             _ => None,
         }
@@ -287,6 +309,13 @@ impl Transfer {
                 hi: *hi,
                 gain: *gain,
             },
+            ("pulses", [lo, hi, period, width, gain]) => Transfer::Pulses {
+                lo: *lo,
+                hi: *hi,
+                period: *period,
+                width: *width,
+                gain: *gain,
+            },
             ("sigmoid", [max, mid, slope]) => Transfer::Sigmoid {
                 max: *max,
                 mid: *mid,
@@ -302,6 +331,19 @@ impl Transfer {
         match *self {
             Transfer::Linear { gain, offset } => vec![("gain", gain), ("offset", offset)],
             Transfer::Window { lo, hi, gain } => vec![("lo", lo), ("hi", hi), ("gain", gain)],
+            Transfer::Pulses {
+                lo,
+                hi,
+                period,
+                width,
+                gain,
+            } => vec![
+                ("lo", lo),
+                ("hi", hi),
+                ("period", period),
+                ("width", width),
+                ("gain", gain),
+            ],
             Transfer::Sigmoid { max, mid, slope } => {
                 vec![("max", max), ("mid", mid), ("slope", slope)]
             }
@@ -316,6 +358,11 @@ impl Transfer {
             (Transfer::Window { lo, .. }, 0) => *lo = v,
             (Transfer::Window { hi, .. }, 1) => *hi = v,
             (Transfer::Window { gain, .. }, 2) => *gain = v,
+            (Transfer::Pulses { lo, .. }, 0) => *lo = v,
+            (Transfer::Pulses { hi, .. }, 1) => *hi = v,
+            (Transfer::Pulses { period, .. }, 2) => *period = v,
+            (Transfer::Pulses { width, .. }, 3) => *width = v,
+            (Transfer::Pulses { gain, .. }, 4) => *gain = v,
             (Transfer::Sigmoid { max, .. }, 0) => *max = v,
             (Transfer::Sigmoid { mid, .. }, 1) => *mid = v,
             (Transfer::Sigmoid { slope, .. }, 2) => *slope = v,
@@ -333,6 +380,8 @@ pub(crate) struct SensorBinding {
     pub(crate) neuron: NeuronId,
     /// How the reading becomes a current.
     pub(crate) transfer: Transfer,
+    /// Where the transfer function is written.
+    pub(crate) transfer_span: Span,
     /// The sensor's kind, `None` when the body has no such sensor (E0401).
     pub(crate) kind: Option<SensorKind>,
     pub(crate) sensor_span: Span,
@@ -350,6 +399,8 @@ pub(crate) struct MotorBinding {
     pub(crate) muscle: String,
     /// Potential → activation; `None`: the body's default mapping.
     pub(crate) transfer: Option<Transfer>,
+    /// Where the transfer function is written, if one is.
+    pub(crate) transfer_span: Option<Span>,
     pub(crate) span: Span,
     pub(crate) muscle_span: Span,
     pub(crate) tuned: Vec<(u8, TuneId)>,
