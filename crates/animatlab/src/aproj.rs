@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 
 use roxmltree::{Document, Node};
 
-use crate::assemble::{dangling, Assembly, StimulusWindow};
+use crate::assemble::{dangling, read_timing, Assembly, CurrentKind, StimulusWindow};
 use crate::error::{ErrorKind, ImportError};
 use crate::model::{Adapter, AdapterDir, Connection, Format, Model, SynapseType};
 use crate::read::{self, element, id, Fmt};
@@ -484,7 +484,8 @@ fn read_stimulus(
     let kind = class.rsplit('.').next().unwrap_or(class);
     let enabled = xml::flag_or(s, "Enabled", true)?;
     let constant = xml::opt_text(s, "ValueType").is_none_or(|v| v == "Constant");
-    if kind != "TonicCurrent" || !constant {
+    let current_kind = CurrentKind::from_name(kind).filter(|_| kind.ends_with("Current"));
+    let (Some(current_kind), true) = (current_kind, constant) else {
         let what = if constant {
             kind.to_string()
         } else {
@@ -492,7 +493,7 @@ fn read_stimulus(
         };
         asm.stimulus_not_imported(s, name, enabled, &what);
         return Ok(());
-    }
+    };
     let target_node = xml::req(s, "NodeID")?;
     let raw = xml::own_text(target_node);
     let target = match d.nodes.get(raw) {
@@ -504,8 +505,11 @@ fn read_stimulus(
         start: xml::scaled(s, "StartTime")?,
         end: xml::scaled(s, "EndTime")?,
     };
-    let current = xml::scaled(s, "CurrentOn")?;
-    asm.add_tonic_stimulus(
+    let on = xml::scaled(s, "CurrentOn")?;
+    let timing = read_timing(current_kind, on, |n| {
+        xml::child(s, n).map(xml::scaled_value).transpose()
+    })?;
+    asm.add_current_stimulus(
         s,
         target_node,
         id(s, "ID")?,
@@ -513,6 +517,7 @@ fn read_stimulus(
         enabled,
         target,
         window,
-        current,
+        current_kind,
+        timing,
     )
 }

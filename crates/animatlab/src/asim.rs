@@ -2,7 +2,7 @@
 
 use roxmltree::{Document, Node};
 
-use crate::assemble::{Assembly, StimulusWindow};
+use crate::assemble::{read_timing, Assembly, CurrentKind, StimulusWindow};
 use crate::error::{ErrorKind, ImportError};
 use crate::model::{Adapter, AdapterDir, Connection, Format, Model, SynapseType};
 use crate::read::{self, element, id, Fmt, MS, US};
@@ -245,7 +245,8 @@ fn read_stimulus(s: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportEr
     let ty = xml::opt_text(s, "Type").unwrap_or("");
     let current_type = xml::opt_text(s, "CurrentType").unwrap_or("");
     let enabled = xml::flag_or(s, "Enabled", true)?;
-    if ty != "Current" || current_type != "Tonic" {
+    let current_kind = CurrentKind::from_name(current_type);
+    let (Some(current_kind), "Current") = (current_kind, ty) else {
         let what = if ty == "Current" {
             format!("{current_type} current")
         } else {
@@ -253,16 +254,19 @@ fn read_stimulus(s: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportEr
         };
         asm.stimulus_not_imported(s, name, enabled, &what);
         return Ok(());
-    }
+    };
     let target = id(s, "TargetNodeID")?;
     let window = StimulusWindow {
         always: xml::flag_or(s, "AlwaysActive", false)?,
         start: xml::num(s, "StartTime")?,
         end: xml::num(s, "EndTime")?,
     };
-    let current = xml::num(s, "CurrentOn")?;
+    let on = xml::num(s, "CurrentOn")?;
+    let timing = read_timing(current_kind, on, |n| {
+        xml::child(s, n).map(xml::number).transpose()
+    })?;
     let target_node = xml::child(s, "TargetNodeID").unwrap_or(s);
-    asm.add_tonic_stimulus(
+    asm.add_current_stimulus(
         s,
         target_node,
         id(s, "ID")?,
@@ -270,6 +274,7 @@ fn read_stimulus(s: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportEr
         enabled,
         target,
         window,
-        current,
+        current_kind,
+        timing,
     )
 }

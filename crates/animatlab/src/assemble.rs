@@ -12,6 +12,62 @@ use crate::model::{
 };
 use crate::read::element;
 use crate::report::{Disposition, ImportReport, ItemKind};
+use crate::stimulus::{pieces, Timing};
+
+/// AnimatLab's current stimulus types: they differ only in what `AlwaysActive` does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum CurrentKind {
+    Tonic,
+    Repetitive,
+    Burst,
+}
+
+impl CurrentKind {
+    /// From the `.asim` `CurrentType` or the `.aproj` class name (`TonicCurrent`).
+    pub(crate) fn from_name(s: &str) -> Option<CurrentKind> {
+        match s.strip_suffix("Current").unwrap_or(s) {
+            "Tonic" => Some(CurrentKind::Tonic),
+            "Repetitive" => Some(CurrentKind::Repetitive),
+            "Burst" => Some(CurrentKind::Burst),
+            _ => None,
+        }
+    }
+
+    pub(crate) fn word(self) -> &'static str {
+        match self {
+            CurrentKind::Tonic => "tonic",
+            CurrentKind::Repetitive => "repetitive",
+            CurrentKind::Burst => "burst",
+        }
+    }
+}
+
+/// A stimulus's timers and currents from its elements, read by `value` (`None`: absent),
+/// and its `CurrentOn`. AnimatLab's engine starts every timer at 0 when a file leaves it out; a tonic stimulus
+/// without its timers is taken as the one constant the GUI would have written.
+pub(crate) fn read_timing(
+    kind: CurrentKind,
+    on: f64,
+    value: impl Fn(&str) -> Result<Option<f64>, ImportError>,
+) -> Result<Timing, ImportError> {
+    let untimed = if kind == CurrentKind::Tonic {
+        f64::INFINITY
+    } else {
+        0.0
+    };
+    let or = |name: &str, default: f64| -> Result<f64, ImportError> {
+        Ok(value(name)?.unwrap_or(default))
+    };
+    Ok(Timing {
+        cycle_on: or("CycleOnDuration", untimed)?,
+        cycle_off: or("CycleOffDuration", 0.0)?,
+        burst_on: or("BurstOnDuration", untimed)?,
+        burst_off: or("BurstOffDuration", 0.0)?,
+        on,
+        off: or("CurrentOff", 0.0)?,
+        burst_off_current: or("CurrentBurstOff", 0.0)?,
+    })
+}
 
 /// When a current stimulus is on.
 #[derive(Debug, Clone, Copy)]
@@ -180,10 +236,11 @@ impl<'r> Assembly<'r> {
         }
     }
 
-    /// Adds a tonic current stimulus if it is on for the whole simulation; reports it
-    /// otherwise.
+    /// Adds a current stimulus: a tonic current when it is one constant for the whole
+    /// simulation, clock bindings when it is on for part of it or in pulses; reports what
+    /// cannot be represented ([`crate::stimulus`]).
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn add_tonic_stimulus(
+    pub(crate) fn add_current_stimulus(
         &mut self,
         node: Node<'_, '_>,
         target_node: Node<'_, '_>,
@@ -192,7 +249,8 @@ impl<'r> Assembly<'r> {
         enabled: bool,
         target: String,
         window: StimulusWindow,
-        current: f64,
+        kind: CurrentKind,
+        timing: Timing,
     ) -> Result<(), ImportError> {
         if !self.neurons.contains(&target) {
             if let Some(n) = self.fr_neurons.get(&target) {
@@ -214,45 +272,88 @@ impl<'r> Assembly<'r> {
                 ItemKind::Stimulus,
                 name,
                 element(node),
-                "tonic current stimulus, disabled",
+                format!("{} current stimulus, disabled", kind.word()),
             );
             return Ok(());
         }
-        let whole = window.always
-            || (window.start <= 0.0 && self.model.sim_end.is_some_and(|e| window.end >= e));
-        if !whole {
-            if !(window.start.is_finite() && window.end.is_finite() && window.end > window.start) {
-                self.report.push(
-                    Disposition::Lost,
-                    ItemKind::Stimulus,
-                    name,
-                    element(node),
-                    format!(
-                        "current stimulus from {} s to {} s: it ends before it starts",
-                        fmt_num(window.start),
-                        fmt_num(window.end)
-                    ),
-                );
-                return Ok(());
-            }
-            self.model.pulses.push(PulseStimulus {
-                id,
-                name,
-                neuron: target,
-                current,
-                start: window.start,
-                end: window.end,
-                element: element(node),
-            });
+        let mut lost = |why: String| {
+            self.report.push(
+                Disposition::Lost,
+                ItemKind::Stimulus,
+                name.clone(),
+                element(node),
+                why,
+            );
+        };
+        let sim_end = self.model.sim_end;
+        let whole =
+            window.always || (window.start <= 0.0 && sim_end.is_some_and(|e| window.end >= e));
+        let ordered =
+            window.start.is_finite() && window.end.is_finite() && window.end > window.start;
+        if !whole && !ordered {
+            lost(format!(
+                "current stimulus from {} s to {} s: it ends before it starts",
+                fmt_num(window.start),
+                fmt_num(window.end)
+            ));
             return Ok(());
         }
-        self.model.stimuli.push(TonicStimulus {
-            id,
-            name,
-            neuron: target,
-            current,
-            element: element(node),
-        });
+        let (start, end) = if whole {
+            (0.0, sim_end.unwrap_or(f64::INFINITY))
+        } else {
+            (window.start, window.end)
+        };
+        let mut timing = timing;
+        // AnimatLab's `AlwaysActive` stretches these timers past any run.
+        if window.always {
+            match kind {
+                CurrentKind::Tonic => {
+                    timing.cycle_on = f64::INFINITY;
+                    timing.burst_on = f64::INFINITY;
+                }
+                CurrentKind::Repetitive => timing.burst_on = f64::INFINITY,
+                CurrentKind::Burst => {}
+            }
+        }
+        let parts = match pieces(&timing, start, end) {
+            Ok(p) => p,
+            Err(why) => {
+                lost(format!(
+                    "{} current stimulus: {why}; not imported",
+                    kind.word()
+                ));
+                return Ok(());
+            }
+        };
+        if parts.iter().any(|p| p.train.is_some()) && !end.is_finite() {
+            lost(format!(
+                "{} current stimulus for the whole run, in a file that sets no end of the run; not imported",
+                kind.word()
+            ));
+            return Ok(());
+        }
+        for p in parts {
+            if whole && p.train.is_none() {
+                self.model.stimuli.push(TonicStimulus {
+                    id: id.clone(),
+                    name: name.clone(),
+                    neuron: target.clone(),
+                    current: p.current,
+                    element: element(node),
+                });
+            } else {
+                self.model.pulses.push(PulseStimulus {
+                    id: id.clone(),
+                    name: name.clone(),
+                    neuron: target.clone(),
+                    current: p.current,
+                    start: p.start,
+                    end: p.end,
+                    train: p.train,
+                    element: element(node),
+                });
+            }
+        }
         Ok(())
     }
 

@@ -307,14 +307,23 @@ pub(crate) fn emit(model: &Model, file: &str, report: &mut ImportReport) -> Ast 
         let Some(nname) = neuron_names.get(&p.neuron) else {
             continue;
         };
+        let mut args = vec![
+            param("lo", quantity(p.start, "s")),
+            param("hi", quantity(p.end, "s")),
+        ];
+        if let Some((period, width)) = p.train {
+            args.push(param("period", quantity(period, "s")));
+            args.push(param("width", quantity(width, "s")));
+        }
+        args.push(param("gain", quantity(p.current, "nA")));
         let transfer = Transfer {
-            kind: TransferKind::Window,
+            kind: if p.train.is_some() {
+                TransferKind::Pulses
+            } else {
+                TransferKind::Window
+            },
             kind_span: Span::default(),
-            args: vec![
-                param("lo", quantity(p.start, "s")),
-                param("hi", quantity(p.end, "s")),
-                param("gain", quantity(p.current, "nA")),
-            ],
+            args,
             span: Span::default(),
         };
         let mut it = item(ItemKind::Sense(SenseBinding {
@@ -333,7 +342,10 @@ pub(crate) fn emit(model: &Model, file: &str, report: &mut ImportReport) -> Ast 
         }
         items.push(it);
     }
-    report.counts.pulse_stimuli = model.pulses.len();
+    // A stimulus may be a constant and a train on it: count stimuli, not bindings.
+    let ids: std::collections::BTreeSet<&str> =
+        model.pulses.iter().map(|p| p.id.as_str()).collect();
+    report.counts.pulse_stimuli = ids.len();
 
     Ast {
         file: FileId::default(),
@@ -418,6 +430,7 @@ fn is_keyword(s: &str) -> bool {
             | "linear"
             | "sigmoid"
             | "window"
+            | "pulses"
     )
 }
 

@@ -22,6 +22,7 @@ mod error;
 pub mod model;
 mod read;
 mod report;
+mod stimulus;
 mod xml;
 
 pub use error::{ErrorKind, ImportError};

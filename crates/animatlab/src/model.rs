@@ -387,8 +387,8 @@ pub struct TonicStimulus {
     pub element: Element,
 }
 
-/// A current injected into an IF neuron for part of the simulation: `sense time` through a
-/// `window` in the imported network.
+/// A current injected into an IF neuron for part of the simulation, or as a train of
+/// pulses: `sense time` through a `window` or `pulses` in the imported network.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PulseStimulus {
     /// AnimatLab ID.
@@ -403,6 +403,8 @@ pub struct PulseStimulus {
     pub start: f64,
     /// When it ends, s.
     pub end: f64,
+    /// A train of pulses `(period, width)` (s) from `start` instead of a constant current.
+    pub train: Option<(f64, f64)>,
     /// Where it was read.
     pub element: Element,
 }

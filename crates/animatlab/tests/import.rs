@@ -993,3 +993,127 @@ fn a_stimulus_that_ends_before_it_starts_is_reported() {
     assert!(imp.report.render().contains("ends before it starts"));
     round_trip("reversed_pulse", &imp);
 }
+
+/// `minimal.asim` with its "Pulse A" stimulus (into `pre_a`, 1 to 2 s, 10 nA) given other
+/// timers: `extra` elements added and `CurrentType` set.
+fn timed_pulse_a(current_type: &str, extra: &str) -> String {
+    let old = "<CurrentType>Tonic</CurrentType>\n<TargetNodeID>n-a</TargetNodeID>";
+    let text = fixture("minimal.asim");
+    assert!(text.contains(old), "the fixture changed");
+    text.replacen(
+        old,
+        &format!(
+            "<CurrentType>{current_type}</CurrentType>\n{extra}\n<TargetNodeID>n-a</TargetNodeID>"
+        ),
+        1,
+    )
+}
+
+/// The current the compiled network's clock inputs into `neuron` inject at time `t`.
+fn clock_current(compiled: &spinal_net::CompiledKernel, neuron: &str, t: f64) -> f64 {
+    let n = compiled
+        .neuron_names
+        .iter()
+        .position(|m| m == neuron)
+        .unwrap_or_else(|| panic!("no neuron {neuron}"));
+    compiled
+        .spec
+        .inputs
+        .iter()
+        .filter(|i| i.source == spinal_kernel::InputSource::Clock && i.neuron.0 as usize == n)
+        .map(|i| i.transfer.apply(t))
+        .sum()
+}
+
+/// AnimatLab runs every current stimulus through its cycle and burst timers: a repetitive
+/// one is a train of pulses on its off current, bursts without cycles inside are a train of
+/// bursts, and a tonic stimulus whose cycle is shorter than its window pulses too, as
+/// AnimatLab runs it (before, that one was imported as one constant).
+#[test]
+fn repetitive_and_burst_stimuli_are_trains_of_the_clock() {
+    // Cycles of 50 ms on at 10 nA, 150 ms off at 2 nA.
+    let timers = |c_on: f64, c_off: f64, b_on: f64, b_off: f64, off: &str, burst_off: &str| {
+        format!(
+            "<CycleOnDuration>{c_on}</CycleOnDuration>\n<CycleOffDuration>{c_off}</CycleOffDuration>\n\
+             <BurstOnDuration>{b_on}</BurstOnDuration>\n<BurstOffDuration>{b_off}</BurstOffDuration>\n\
+             <CurrentBurstOff>{burst_off}</CurrentBurstOff>\n<CurrentOff>{off}</CurrentOff>"
+        )
+    };
+    for current_type in ["Repetitive", "Tonic"] {
+        let text = timed_pulse_a(current_type, &timers(0.05, 0.15, 1.0, 0.0, "2e-009", "0"));
+        let imp = import_ok("minimal.asim", &text);
+        assert_eq!(
+            imp.report.counts.pulse_stimuli,
+            1,
+            "{}",
+            imp.report.render()
+        );
+        for line in [
+            "sense time -> pre_a : window(lo = 1 s, hi = 2 s, gain = 2 nA)",
+            "sense time -> pre_a : pulses(lo = 1 s, hi = 2 s, period = 0.2 s, width = 0.05 s, gain = 8 nA)",
+        ] {
+            assert!(imp.text.contains(line), "no `{line}` in:\n{}", imp.text);
+        }
+        let compiled = spinal_net::compile(&round_trip("repetitive", &imp));
+        for (t, want) in [
+            (0.5, 0.0),
+            (1.01, 10e-9),
+            (1.1, 2e-9),
+            (1.22, 10e-9),
+            (2.5, 0.0),
+        ] {
+            let got = clock_current(&compiled, "pre_a", t);
+            assert!((got - want).abs() < 1e-15, "{current_type} at {t} s: {got}");
+        }
+    }
+    // Bursts of 0.3 s every 0.5 s at 10 nA, -1 nA between them; the cycle outlasts a burst.
+    let text = timed_pulse_a("Burst", &timers(1.0, 0.0, 0.3, 0.2, "0", "-1e-009"));
+    let imp = import_ok("minimal.asim", &text);
+    let compiled = spinal_net::compile(&round_trip("burst", &imp));
+    for (t, want) in [(1.1, 10e-9), (1.4, -1e-9), (1.6, 10e-9), (1.9, -1e-9)] {
+        let got = clock_current(&compiled, "pre_a", t);
+        assert!((got - want).abs() < 1e-15, "burst at {t} s: {got}");
+    }
+    // Cycles inside bursts: reported, not imported.
+    let text = timed_pulse_a("Burst", &timers(0.02, 0.02, 0.3, 0.2, "0", "0"));
+    let imp = import_ok("minimal.asim", &text);
+    assert_eq!(imp.report.counts.pulse_stimuli, 0);
+    assert_eq!(imp.report.count(ItemKind::Stimulus, Disposition::Lost), 1);
+    assert!(
+        imp.report
+            .render()
+            .contains("on/off cycles of 0.04 s inside them"),
+        "{}",
+        imp.report.render()
+    );
+    round_trip("burst_cycles", &imp);
+}
+
+/// The project file's repetitive stimulus class, its timers scaled numbers like the rest.
+#[test]
+fn a_project_repetitive_current_is_a_train_of_the_clock() {
+    let text = fixture("minimal.aproj")
+        .replace(
+            "ExternalStimuli.TonicCurrent",
+            "ExternalStimuli.RepetitiveCurrent",
+        )
+        .replace(
+            "<CurrentOn Value=\"3\" Scale=\"nano\" Actual=\"3e-09\"/>",
+            "<CurrentOn Value=\"3\" Scale=\"nano\" Actual=\"3e-09\"/>\n\
+             <CycleOnDuration Value=\"20\" Scale=\"milli\" Actual=\"0.02\"/>\n\
+             <CycleOffDuration Value=\"80\" Scale=\"milli\" Actual=\"0.08\"/>\n\
+             <BurstOnDuration Value=\"5\" Scale=\"None\" Actual=\"5\"/>\n\
+             <BurstOffDuration Value=\"0\" Scale=\"None\" Actual=\"0\"/>",
+        );
+    assert!(text.contains("RepetitiveCurrent") && text.contains("CycleOffDuration"));
+    let imp = import_ok("minimal.aproj", &text);
+    assert_eq!(
+        imp.report.counts.pulse_stimuli,
+        1,
+        "{}",
+        imp.report.render()
+    );
+    let line = "pulses(lo = 0 s, hi = 5 s, period = 0.1 s, width = 0.02 s, gain = 3 nA)";
+    assert!(imp.text.contains(line), "no `{line}` in:\n{}", imp.text);
+    round_trip("repetitive_aproj", &imp);
+}
