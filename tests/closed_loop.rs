@@ -724,3 +724,50 @@ fn run_robustness_copies_are_pushed_too() {
         .iter()
         .all(|d| (1.0..2.5).contains(&d["walked_s"].as_f64().unwrap())));
 }
+
+/// `--record` adds the potentials it names (patterns with `*`) to trace.csv after Fig. 4's,
+/// each once; a name that matches no neuron is refused before the run.
+#[test]
+fn run_records_the_potentials_it_is_asked_for() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = run_biped_cli(
+        dir.path(),
+        &["--duration", "0.5", "--record", "hip[L].*,rg[R]"],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.path().join("trace.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let potentials: Vec<&str> = header
+        .iter()
+        .copied()
+        .filter(|c| c.starts_with("v:"))
+        .collect();
+    let tail = &potentials[potentials.len() - 4..];
+    assert_eq!(
+        tail,
+        [
+            "v:hip[L].ext_V",
+            "v:hip[L].ext_mn_V",
+            "v:hip[L].flx_V",
+            "v:hip[L].flx_mn_V"
+        ]
+    );
+    // rg[R] is one of Fig. 4's already: once.
+    assert_eq!(potentials.iter().filter(|c| **c == "v:rg[R]_V").count(), 1);
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert!(rows.iter().all(|r| r.split(',').count() == header.len()));
+    let bad = tempfile::tempdir().unwrap();
+    let out = run_biped_cli(bad.path(), &["--duration", "0.5", "--record", "hip[X].ext"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--record hip[X].ext") && err.contains("hip[L].ext"),
+        "{err}"
+    );
+    assert!(!bad.path().join("summary.json").exists());
+}

@@ -48,6 +48,10 @@ pub(crate) struct Args {
     /// (`heel_contact[L]`) or a quantity for both sides (`heel_contact,toe_contact`).
     #[arg(long, value_delimiter = ',')]
     cut: Vec<String>,
+    /// Membrane potentials to record in trace.csv besides Fig. 4's, comma-separated neuron
+    /// names; `*` matches any run of characters (`hip[L].*`, `*_mn`, `*` for every neuron).
+    #[arg(long, value_delimiter = ',')]
+    record: Vec<String>,
     /// Also run the network twice more, with its afferents and with every heel and toe
     /// afferent cut, and write `entrainment.svg` and `entrainment.json` comparing the two
     /// (the network needs its rhythm generator named `rg[L]`, `rg[R]`).
@@ -231,6 +235,40 @@ pub(crate) fn probes(names: &[String]) -> Vec<(String, NeuronId)> {
     p
 }
 
+/// `probes` and then every neuron `--record` names that is not among them, in network order;
+/// a name or pattern that matches no neuron is an error.
+fn with_recorded(
+    mut probes: Vec<(String, NeuronId)>,
+    record: &[String],
+    names: &[String],
+) -> Result<Vec<(String, NeuronId)>, String> {
+    let mut wanted = vec![false; names.len()];
+    for r in record.iter().map(|r| r.trim()).filter(|r| !r.is_empty()) {
+        let pattern = wildmatch::WildMatch::new(r);
+        let mut any = false;
+        for (i, n) in names.iter().enumerate() {
+            if pattern.matches(n) {
+                wanted[i] = true;
+                any = true;
+            }
+        }
+        if !any {
+            let hint = spinal_net::suggest(r, names.iter().map(String::as_str))
+                .map_or_else(String::new, |s| format!("; did you mean `{s}`?"));
+            return Err(format!(
+                "--record {r}: no neuron of the network matches{hint}"
+            ));
+        }
+    }
+    for (i, n) in names.iter().enumerate() {
+        let id = NeuronId(i as u32);
+        if wanted[i] && !probes.iter().any(|(_, p)| *p == id) {
+            probes.push((n.clone(), id));
+        }
+    }
+    Ok(probes)
+}
+
 pub(crate) fn run(a: &Args) -> u8 {
     match run_inner(a) {
         Ok(code) => code,
@@ -276,7 +314,11 @@ fn run_inner(a: &Args) -> Result<u8, String> {
     }
     let opts = RunOptions {
         duration,
-        probes: probes(&p.compiled.neuron_names),
+        probes: with_recorded(
+            probes(&p.compiled.neuron_names),
+            &a.record,
+            &p.compiled.neuron_names,
+        )?,
         pushes: pushes.clone(),
         ..RunOptions::default()
     };

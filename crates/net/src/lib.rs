@@ -42,6 +42,7 @@ pub use spinal_syntax::CLOCK_SENSOR;
 
 pub use dot::{builtin_svg, dot_to_svg, to_dot, Layout};
 pub use graph::Network;
+pub use lower::suggest;
 pub use retune::{as_written, retune, retune_source, written_factors};
 
 use spinal_syntax::ast::Ast;

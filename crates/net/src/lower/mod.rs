@@ -32,7 +32,7 @@ mod types;
 mod value;
 
 use crate::fx::FxHashMap;
-pub(crate) use names::suggest;
+pub use names::suggest;
 pub(crate) use value::canon;
 use value::{Args, Typed, Val};
 

@@ -2,10 +2,7 @@
 
 /// The closest candidate to `name`, if one is close enough to be a likely typo.
 /// Ties go to the alphabetically first candidate, so the suggestion is deterministic.
-pub(crate) fn suggest<'c>(
-    name: &str,
-    candidates: impl Iterator<Item = &'c str>,
-) -> Option<&'c str> {
+pub fn suggest<'c>(name: &str, candidates: impl Iterator<Item = &'c str>) -> Option<&'c str> {
     let mut best: Option<(f64, &str)> = None;
     for c in candidates {
         if c == name {
