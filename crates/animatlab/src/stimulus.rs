@@ -56,6 +56,16 @@ pub(crate) fn pieces(t: &Timing, start: f64, end: f64) -> Result<Vec<Piece>, Str
             return Err(format!("a {what} duration of {v} s"));
         }
     }
+    for (what, v) in [
+        ("on", t.on),
+        ("off", t.off),
+        ("burst off", t.burst_off_current),
+    ] {
+        // Written in nA, the number must stay a number.
+        if !(v * 1e9).is_finite() {
+            return Err(format!("an {what} current of {v} A"));
+        }
+    }
     // Whether each timer turns within the window.
     let cycles = t.cycle_off > 0.0 && t.cycle_on < len - tol;
     let bursts = t.burst_off > 0.0 && t.burst_on < len - tol;
@@ -176,5 +186,9 @@ mod tests {
         assert!(pieces(&t, 0.0, 1.0).is_err());
         let t = timing((f64::NAN, 0.1), (10.0, 0.0), (2e-9, 0.0, 0.0));
         assert!(pieces(&t, 0.0, 1.0).is_err());
+        let t = timing((1.0, 0.0), (0.3, 0.7), (2e-9, 0.0, 1e300));
+        assert!(pieces(&t, 0.0, 10.0)
+            .unwrap_err()
+            .contains("burst off current"));
     }
 }
