@@ -53,9 +53,9 @@ pub(crate) struct Args {
     /// slower does not pull the speed of the walk on the terrains that score it.
     #[arg(long, default_value = "")]
     survive: String,
-    /// Simulated time of a `--survive` or `--push` rollout, s (default: `--duration`): the walk may be
-    /// asked to last longer on the terrains that score it than on those it must only
-    /// survive, as a flat walk of 30 s and slopes of 20 s.
+    /// Simulated time of a `--survive` or `--push` rollout, s (default: `--duration`): the
+    /// walk may be asked to last longer on the terrains that score it than on those it must
+    /// only survive, as a flat walk of 30 s and slopes of 20 s.
     #[arg(long)]
     survive_duration: Option<f64>,
     /// A push to survive, `FORCE@TIME` as in `spinal run --push` (N forward, for 0.1 s from
