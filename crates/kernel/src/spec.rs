@@ -268,8 +268,9 @@ pub struct SpikingSynSpec {
     pub delay_steps: u32,
 }
 
-/// A graded chemical synapse: `g = g_max · clamp((v_pre − v_lo)/(v_hi − v_lo), 0, 1)`,
-/// `I_post = g (e_syn − v_post)`.
+/// A graded chemical synapse: with the transmission `s = clamp((v_pre − v_lo)/(v_hi − v_lo),
+/// 0, 1)`, `I_post = s (g_max (e_syn − v_post) + i_max)`: a conductance, a current (the
+/// firing-rate synapse of AnimatLab), or both.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GradedSynSpec {
     /// Presynaptic neuron.
@@ -284,6 +285,9 @@ pub struct GradedSynSpec {
     pub v_lo: f64,
     /// Presynaptic potential where it saturates (V), ≠ `v_lo`.
     pub v_hi: f64,
+    /// Current at full transmission (A), whatever the postsynaptic potential.
+    #[serde(default)]
+    pub i_max: f64,
 }
 
 /// An electrical synapse between `a` and `b`. With `j = v_a − v_b`: `g = g_lo` when

@@ -204,6 +204,7 @@ pub(crate) fn validate(spec: &NetworkSpec) -> Result<(), SpecError> {
         c.index("post", s.post.0, n)?;
         c.finite("e_syn", s.e_syn)?;
         c.non_negative("g_max", s.g_max)?;
+        c.finite("i_max", s.i_max)?;
         c.distinct("v_hi", s.v_lo, s.v_hi)?;
     }
 

@@ -69,6 +69,7 @@ fn graded_synapse_matches_hand_computation() {
             g_max: 30e-9,
             v_lo: -50e-3,
             v_hi: -30e-3,
+            i_max: 0.0,
         }];
         let mut k = Kernel::new(&s).unwrap();
         k.step().unwrap();
@@ -80,6 +81,40 @@ fn graded_synapse_matches_hand_computation() {
             v_pre,
             "the presynaptic side is unaffected"
         );
+    }
+}
+
+/// With no conductance and a current `i_max`, a graded synapse injects `i_max` times its
+/// transmission whatever the target's potential (AnimatLab's firing-rate synapse).
+#[test]
+fn a_current_graded_synapse_injects_the_same_current_at_any_target_potential() {
+    let dt = 1e-4;
+    let (c, gl) = (1e-9, 50e-9);
+    for (v_pre, frac) in [(-60e-3, 0.0), (-45e-3, 0.25), (-10e-3, 1.0)] {
+        for v_post in [-90e-3, -60e-3, 0.0] {
+            let mut s = net(dt);
+            let mut pre = passive(c, gl, v_pre);
+            pre.v_init = v_pre;
+            let mut post = passive(c, gl, -60e-3);
+            post.v_init = v_post;
+            s.neurons = vec![pre, post];
+            s.graded = vec![GradedSynSpec {
+                pre: NeuronId(0),
+                post: NeuronId(1),
+                e_syn: 0.0,
+                g_max: 0.0,
+                v_lo: -50e-3,
+                v_hi: -30e-3,
+                i_max: -3e-9,
+            }];
+            let mut k = Kernel::new(&s).unwrap();
+            k.step().unwrap();
+            let expect = one_step_v(v_post, c, gl, gl * -60e-3 + frac * -3e-9, dt);
+            assert!(
+                rel(k.voltage(NeuronId(1)), expect) < 1e-14,
+                "v_pre {v_pre} v_post {v_post}"
+            );
+        }
     }
 }
 
@@ -440,6 +475,7 @@ fn bad_specs_are_refused_with_the_place() {
                     g_max: 1e-9,
                     v_lo: -0.05,
                     v_hi: -0.05,
+                    i_max: 0.0,
                 })
             }),
             Entity::Graded(0),

@@ -407,6 +407,7 @@ fn build(net: &Network) -> CompiledKernel {
                 g_max: get(S::GMax),
                 v_lo: get(S::VLo),
                 v_hi: get(S::VHi),
+                i_max: get(S::IMax),
             }),
             SynKind::Electrical => {
                 debug_assert_eq!(s.arrow(), Arrow::Electrical);

@@ -249,3 +249,45 @@ fn the_clock_is_a_sensor_of_every_body_read_by_the_kernel() {
     assert!(out.checked.is_none());
     assert!(out.rendered().contains("E0201"), "{}", out.rendered());
 }
+
+/// A graded synapse with `I_max` compiles to a current synapse; with no conductance its sign
+/// is that of the current (an excitatory arrow with a negative current is W0004), and a
+/// network without one compiles without the field.
+#[test]
+fn a_graded_synapse_may_be_a_current() {
+    let text = |arrow: &str, i_max: &str| {
+        format!(
+            "network r\nbody none {{}}\n\
+             params cell : graded {{ C = 10 nF  g_leak = 100 nS  E_rest = -70 mV }}\n\
+             synapse rate : graded {{ E_syn = 0 mV  g_max = 0 uS  I_max = {i_max}  V_lo = -70 mV  V_hi = 30 mV }}\n\
+             neuron a : cell {{ I = 5 nA }}\nneuron b : cell {{}}\na {arrow} b : rate\nb -> a : rate\n"
+        )
+    };
+    let path = common::repo().join("rate.snn");
+    let out = common::run_text(&path, text("-|", "-3 nA"));
+    let codes: Vec<&str> = out.diags.iter().map(|d| d.code.as_str()).collect();
+    // `b -> a` with a negative current.
+    assert_eq!(
+        codes.iter().filter(|c| **c == "W0004").count(),
+        1,
+        "{}",
+        out.rendered()
+    );
+    let k = compile(out.checked.as_ref().expect("checks"));
+    assert_eq!(k.spec.graded.len(), 2);
+    assert!(k
+        .spec
+        .graded
+        .iter()
+        .all(|g| g.i_max == -3e-9 && g.g_max == 0.0));
+    assert!(out.compiled().to_text().contains("I_max = -3 nA"));
+    let out = common::run_text(&path, text("->", "3 nA"));
+    let codes: Vec<&str> = out.diags.iter().map(|d| d.code.as_str()).collect();
+    assert!(
+        !codes.contains(&"W0004") && !codes.contains(&"W0003"),
+        "{}",
+        out.rendered()
+    );
+    let plain = common::run(&ok("bindings.snn")).compiled().to_text();
+    assert!(!plain.contains("I_max"));
+}

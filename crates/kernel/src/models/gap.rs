@@ -1,18 +1,19 @@
 //! Graded chemical and electrical synapses: conductances set by the potentials at the start
 //! of the step and held over it.
 //!
-//! - Graded: `g = g_max · clamp((v_pre − v_lo)/(v_hi − v_lo), 0, 1)`; the postsynaptic neuron
-//!   gets `G += g`, `J += g · e_syn` (i.e. `I = g (e_syn − v_post)`).
+//! - Graded, with `s = clamp((v_pre − v_lo)/(v_hi − v_lo), 0, 1)` and `g = g_max · s`: the
+//!   postsynaptic neuron gets `G += g`, `J += g · e_syn + s · i_max` (i.e. `I = g (e_syn −
+//!   v_post) + s · i_max`).
 //! - Electrical, `j = v_a − v_b`: `g = g_lo` if non-rectifying (`g_lo == g_hi`) or
 //!   `j ≤ v_turn_on`; `g_hi` if `j > v_saturate`; linear in between. Each side sees the other's
 //!   potential as a reversal potential: `G_b += g, J_b += g v_a` and `G_a += g, J_a += g v_b`.
 
 use crate::spec::{ElectricalSynSpec, GradedSynSpec};
 
-/// The graded-synapse conductance (S) for presynaptic potential `v_pre`.
+/// The graded synapse's transmission (0 to 1) for presynaptic potential `v_pre`.
 #[inline]
-pub(crate) fn graded_g(s: &GradedSynSpec, v_pre: f64) -> f64 {
-    s.g_max * ((v_pre - s.v_lo) / (s.v_hi - s.v_lo)).clamp(0.0, 1.0)
+pub(crate) fn graded_s(s: &GradedSynSpec, v_pre: f64) -> f64 {
+    ((v_pre - s.v_lo) / (s.v_hi - s.v_lo)).clamp(0.0, 1.0)
 }
 
 /// The electrical-synapse conductance (S) for junction potential `j = v_a − v_b`.
@@ -36,10 +37,11 @@ pub(crate) fn contribute(
     j: &mut [f64],
 ) {
     for s in graded {
-        let gs = graded_g(s, v[s.pre.index()]);
+        let tr = graded_s(s, v[s.pre.index()]);
+        let gs = s.g_max * tr;
         let post = s.post.index();
         g[post] += gs;
-        j[post] += gs * s.e_syn;
+        j[post] += gs * s.e_syn + tr * s.i_max;
     }
     for s in electrical {
         let (a, b) = (s.a.index(), s.b.index());

@@ -231,6 +231,7 @@ syn_params! {
     StpAdd = "stp_additive", FLAG, 0.0, [Spiking], "plasticity adds factor − 1 per spike instead of multiplying (set by `facilitate_add`)";
     VLo = "V_lo", VOLT, -0.060, [Graded], "presynaptic potential of zero transmission";
     VHi = "V_hi", VOLT, -0.040, [Graded], "presynaptic potential of full transmission";
+    IMax = "I_max", AMP, 0.0, [Graded], "current at full transmission, whatever the target's potential (a firing-rate synapse: `g_max = 0`)";
     G = "g", SIEMENS, 0.0, [Electrical], "gap-junction conductance (below V_on when rectifying)";
     GHi = "g_hi", SIEMENS, f64::NAN, [Electrical], "conductance above V_sat (default: g, no rectification)";
     VOn = "V_on", VOLT, 0.0, [Electrical], "junction potential where a rectifying conductance starts to rise";
@@ -248,11 +249,11 @@ impl SynParam {
         self != SynParam::StpAdd
     }
 
-    /// Whether the compiled form lists it at value `v`: `stp_additive` only when set, so
-    /// that networks without additive plasticity compile as they always did.
+    /// Whether the compiled form lists it at value `v`: `stp_additive` and `I_max` only
+    /// when set, so that networks without them compile as they always did.
     #[must_use]
     pub(crate) fn shown(self, v: f64) -> bool {
-        self != SynParam::StpAdd || v != 0.0
+        !matches!(self, SynParam::StpAdd | SynParam::IMax) || v != 0.0
     }
 
     /// Looks a parameter up by its source name.
