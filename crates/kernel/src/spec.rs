@@ -269,8 +269,8 @@ pub struct SpikingSynSpec {
 }
 
 /// A graded chemical synapse: with the transmission `s = clamp((v_pre − v_lo)/(v_hi − v_lo),
-/// 0, 1)`, `I_post = s (g_max (e_syn − v_post) + i_max)`: a conductance, a current (the
-/// firing-rate synapse of AnimatLab), or both.
+/// 0, 1)`, `I_post = s (g_max (e_syn − v_post) + i_max)`: a conductance, a current (as in a
+/// firing-rate network), or both.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GradedSynSpec {
     /// Presynaptic neuron.

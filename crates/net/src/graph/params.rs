@@ -231,7 +231,7 @@ syn_params! {
     StpAdd = "stp_additive", FLAG, 0.0, [Spiking], "plasticity adds factor − 1 per spike instead of multiplying (set by `facilitate_add`)";
     VLo = "V_lo", VOLT, -0.060, [Graded], "presynaptic potential of zero transmission";
     VHi = "V_hi", VOLT, -0.040, [Graded], "presynaptic potential of full transmission";
-    IMax = "I_max", AMP, 0.0, [Graded], "current at full transmission, whatever the target's potential (a firing-rate synapse: `g_max = 0`)";
+    IMax = "I_max", AMP, 0.0, [Graded], "current at full transmission, whatever the target's potential (with `g_max = 0`, a current synapse as in a firing-rate network)";
     G = "g", SIEMENS, 0.0, [Electrical], "gap-junction conductance (below V_on when rectifying)";
     GHi = "g_hi", SIEMENS, f64::NAN, [Electrical], "conductance above V_sat (default: g, no rectification)";
     VOn = "V_on", VOLT, 0.0, [Electrical], "junction potential where a rectifying conductance starts to rise";
