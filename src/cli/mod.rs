@@ -11,6 +11,7 @@ mod fmt;
 mod graph;
 mod import;
 mod output;
+mod probes;
 mod robustness;
 mod run;
 mod sim;

@@ -2,6 +2,7 @@
 //! `DIR/trace.csv` and the report (figures, `report.html`), every file atomically.
 //! Exit 0 when the biped walked the whole duration, 3 when it fell, 1 on any error.
 
+use super::probes::{probes, with_recorded, FIG4};
 use crate::report::{
     cycle_frames, entrainment_svg, write_run_report, EntrainmentRun, GaitCycle, LegAngles, Line,
     PotentialPanel, RunData, VoltageRow,
@@ -186,87 +187,6 @@ pub(crate) fn launch_speed(flag: &str, v: f64) -> Result<f64, String> {
     } else {
         Err(format!("{flag} {v}: must be in 0..5 m/s"))
     }
-}
-
-/// Neurons recorded for the report when the network has them (Fig. 4 of the paper).
-const FIG4: [(&str, &[&str]); 3] = [
-    (
-        "(a) right leg sensor neurons",
-        &["heel_sn[R]", "toe_sn[R]", "hip_mid_sn[R]"],
-    ),
-    (
-        "(b) left leg sensor neurons",
-        &["heel_sn[L]", "toe_sn[L]", "hip_mid_sn[L]"],
-    ),
-    (
-        "(c) right leg RG and PF neurons",
-        &[
-            "rg[R]",
-            "hip[R].ext",
-            "hip[R].flx",
-            "knee[R].ext",
-            "knee[R].flx",
-            "ankle[R].ext",
-            "ankle[R].flx",
-        ],
-    ),
-];
-
-/// The probes: Fig. 4's neurons present in the network, else the first twelve neurons.
-pub(crate) fn probes(names: &[String]) -> Vec<(String, NeuronId)> {
-    let find = |n: &str| {
-        names
-            .iter()
-            .position(|m| m == n)
-            .map(|i| (n.to_string(), NeuronId(i as u32)))
-    };
-    let mut p: Vec<(String, NeuronId)> = FIG4
-        .iter()
-        .flat_map(|(_, ns)| ns.iter().filter_map(|n| find(n)))
-        .collect();
-    if p.is_empty() {
-        p = names
-            .iter()
-            .take(12)
-            .enumerate()
-            .map(|(i, n)| (n.clone(), NeuronId(i as u32)))
-            .collect();
-    }
-    p
-}
-
-/// `probes` and then every neuron `--record` names that is not among them, in network order;
-/// a name or pattern that matches no neuron is an error.
-fn with_recorded(
-    mut probes: Vec<(String, NeuronId)>,
-    record: &[String],
-    names: &[String],
-) -> Result<Vec<(String, NeuronId)>, String> {
-    let mut wanted = vec![false; names.len()];
-    for r in record.iter().map(|r| r.trim()).filter(|r| !r.is_empty()) {
-        let pattern = wildmatch::WildMatch::new(r);
-        let mut any = false;
-        for (i, n) in names.iter().enumerate() {
-            if pattern.matches(n) {
-                wanted[i] = true;
-                any = true;
-            }
-        }
-        if !any {
-            let hint = spinal_net::suggest(r, names.iter().map(String::as_str))
-                .map_or_else(String::new, |s| format!("; did you mean `{s}`?"));
-            return Err(format!(
-                "--record {r}: no neuron of the network matches{hint}"
-            ));
-        }
-    }
-    for (i, n) in names.iter().enumerate() {
-        let id = NeuronId(i as u32);
-        if wanted[i] && !probes.iter().any(|(_, p)| *p == id) {
-            probes.push((n.clone(), id));
-        }
-    }
-    Ok(probes)
 }
 
 pub(crate) fn run(a: &Args) -> u8 {
