@@ -95,14 +95,17 @@ mod tests {
             .map(|s| s.to_string())
             .collect();
         let base = vec![("rg[L]".to_string(), NeuronId(3))];
-        let got = with_recorded(base.clone(), &["rg[L]".into(), "hip[L].*".into()], &names)
-            .unwrap();
+        let got =
+            with_recorded(base.clone(), &["rg[L]".into(), "hip[L].*".into()], &names).unwrap();
         let ids: Vec<u32> = got.iter().map(|(_, id)| id.0).collect();
         assert_eq!(ids, [3, 1, 2]);
         assert_eq!(with_recorded(base.clone(), &[], &names).unwrap(), base);
         let all = with_recorded(Vec::new(), &["*".into()], &names).unwrap();
         assert_eq!(all.len(), 4);
         let err = with_recorded(base, &["rg[R]".into()], &names).unwrap_err();
-        assert!(err.contains("--record rg[R]") && err.contains("`rg[L]`"), "{err}");
+        assert!(
+            err.contains("--record rg[R]") && err.contains("`rg[L]`"),
+            "{err}"
+        );
     }
 }

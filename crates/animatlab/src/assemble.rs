@@ -43,8 +43,9 @@ impl CurrentKind {
 }
 
 /// A stimulus's timers and currents from its elements, read by `value` (`None`: absent),
-/// and its `CurrentOn`. AnimatLab's engine starts every timer at 0 when a file leaves it out; a tonic stimulus
-/// without its timers is taken as the one constant the GUI would have written.
+/// and its `CurrentOn`. AnimatLab's engine starts every timer at 0 when a file leaves it
+/// out; a tonic stimulus without its timers is taken as the one constant the GUI would have
+/// written.
 pub(crate) fn read_timing(
     kind: CurrentKind,
     on: f64,
@@ -325,6 +326,16 @@ impl<'r> Assembly<'r> {
                 return Ok(());
             }
         };
+        if parts.is_empty() {
+            self.report.push(
+                Disposition::Ignored,
+                ItemKind::Stimulus,
+                name,
+                element(node),
+                format!("{} current stimulus of no current", kind.word()),
+            );
+            return Ok(());
+        }
         if parts.iter().any(|p| p.train.is_some()) && !end.is_finite() {
             lost(format!(
                 "{} current stimulus for the whole run, in a file that sets no end of the run; not imported",

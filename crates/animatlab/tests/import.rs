@@ -1087,6 +1087,15 @@ fn repetitive_and_burst_stimuli_are_trains_of_the_clock() {
         imp.report.render()
     );
     round_trip("burst_cycles", &imp);
+    // No current at all: no effect, said so.
+    let text = timed_pulse_a("Tonic", "")
+        .replace("<CurrentOn>1e-008</CurrentOn>", "<CurrentOn>0</CurrentOn>");
+    let imp = import_ok("minimal.asim", &text);
+    assert_eq!(imp.report.counts.pulse_stimuli, 0);
+    assert!(imp
+        .report
+        .render()
+        .contains("tonic current stimulus of no current"));
 }
 
 /// The project file's repetitive stimulus class, its timers scaled numbers like the rest.
