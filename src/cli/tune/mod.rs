@@ -525,7 +525,7 @@ fn run_inner(a: &Args) -> Result<(), String> {
         wall_before,
     )?;
     eprintln!(
-        "{} {:.3} after {} generations, {} evaluations, {:.0} s; wrote {}",
+        "{} {:.3} after {} generations, {} evaluations, {:.0} s; wrote {} (the search's progress: {})",
         if a.perturb > 0 {
             "search mean (costs of perturbed launches are not comparable)"
         } else {
@@ -535,7 +535,8 @@ fn run_inner(a: &Args) -> Result<(), String> {
         es.state().generation,
         es.state().evaluations,
         wall_before,
-        out_path.display()
+        out_path.display(),
+        progress::plot_path(&a.checkpoint).display()
     );
     for (t, v) in tun.iter().zip(&values) {
         eprintln!("  {} = {v:.6e} {}", t.path, t.unit);
