@@ -4,7 +4,9 @@ use roxmltree::{Document, Node};
 
 use crate::assemble::{read_timing, Assembly, CurrentKind, StimulusWindow};
 use crate::error::{ErrorKind, ImportError};
-use crate::model::{Adapter, AdapterDir, Connection, Format, Model, SynapseType};
+use crate::model::{
+    Adapter, AdapterDir, Connection, Format, Model, RateNeuron, RateSynapse, SynapseType,
+};
 use crate::read::{self, element, id, Fmt, MS, US};
 use crate::report::{Disposition, ImportReport, ItemKind};
 use crate::xml;
@@ -36,7 +38,7 @@ pub(crate) fn read(
             for m in xml::children(mods, "NeuralModule") {
                 match xml::text(m, "ModuleName")? {
                     "IntegrateFireSim" => read_if_module(m, &mut asm, &mut connexions)?,
-                    "FiringRateSim" => read_fr_module(m, &mut asm),
+                    "FiringRateSim" => read_fr_module(m, &mut asm)?,
                     "PhysicsModule" => {
                         if let Some(list) = xml::child(m, "Adapters") {
                             adapters.extend(xml::children(list, "Adapter"));
@@ -119,37 +121,115 @@ fn read_if_module<'a, 'i>(
     Ok(())
 }
 
-fn read_fr_module(m: Node<'_, '_>, asm: &mut Assembly<'_>) {
+/// A FiringRateSim module: its Regular neurons as graded neurons, their synapses as current
+/// synapses; what cannot be represented is reported ([`crate::model::RateNeuron`]).
+fn read_fr_module(m: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportError> {
     let Some(list) = xml::child(m, "Neurons") else {
-        return;
+        return Ok(());
     };
+    let mut synapses = Vec::new();
     for n in xml::children(list, "Neuron") {
         let name = xml::opt_text(n, "Name").unwrap_or("").to_string();
-        if let Some(nid) = xml::opt_text(n, "ID") {
-            asm.fr_neurons.insert(nid.to_string(), name.clone());
-        }
-        asm.report.push(
-            Disposition::Lost,
-            ItemKind::FiringRateNeuron,
-            name.clone(),
-            element(n),
-            format!(
-                "firing-rate neuron ({}); spinal has no firing-rate model",
-                xml::opt_text(n, "Type").unwrap_or("?")
-            ),
-        );
-        if let Some(syns) = xml::child(n, "Synapses") {
-            for s in xml::children(syns, "Synapse") {
-                asm.report.push(
-                    Disposition::Lost,
-                    ItemKind::FiringRateSynapse,
-                    "",
-                    element(s),
-                    format!("firing-rate synapse onto `{name}`; spinal has no firing-rate model"),
-                );
+        let nid = xml::opt_text(n, "ID").unwrap_or("").to_string();
+        let ty = xml::opt_text(n, "Type").unwrap_or("?");
+        let enabled = xml::flag_or(n, "Enabled", true)?;
+        let missing = ["Cn", "Gn", "Vth", "Fmin", "Gain", "ExternalI"]
+            .into_iter()
+            .find(|f| xml::child(n, f).is_none());
+        let why = if ty != "Regular" {
+            Some((
+                Disposition::Lost,
+                format!("firing-rate neuron of type {ty}; only the Regular type is imported"),
+            ))
+        } else if let Some(f) = missing {
+            Some((
+                Disposition::Lost,
+                format!("firing-rate neuron without <{f}> (AnimatLab would not load it)"),
+            ))
+        } else if !enabled {
+            Some((
+                Disposition::Ignored,
+                "disabled firing-rate neuron".to_string(),
+            ))
+        } else {
+            None
+        };
+        if let Some((d, why)) = why {
+            asm.fr_neurons.insert(nid, name.clone());
+            for s in xml::child(n, "Synapses")
+                .into_iter()
+                .flat_map(|l| xml::children(l, "Synapse"))
+            {
+                let why = format!("firing-rate synapse onto `{name}`, which is not imported");
+                asm.report
+                    .push(d, ItemKind::FiringRateSynapse, "", element(s), why);
             }
+            asm.report
+                .push(d, ItemKind::FiringRateNeuron, name, element(n), why);
+            continue;
+        }
+        let neuron = RateNeuron {
+            id: id(n, "ID")?,
+            name: name.clone(),
+            c: xml::num(n, "Cn")?,
+            g: xml::num(n, "Gn")?,
+            v_rest: xml::child(n, "Vrest")
+                .map(xml::number)
+                .transpose()?
+                .unwrap_or(0.0),
+            v_th: xml::num(n, "Vth")?,
+            gain: xml::num(n, "Gain")?,
+            f_min: xml::num(n, "Fmin")?,
+            external_i: xml::num(n, "ExternalI")?,
+            noise: xml::child(n, "VNoiseMax")
+                .map(xml::number)
+                .transpose()?
+                .unwrap_or(0.0),
+            rel_accom: xml::child(n, "RelativeAccom")
+                .map(xml::number)
+                .transpose()?
+                .unwrap_or(0.0),
+            element: element(n),
+        };
+        asm.add_rate_neuron(neuron, n)?;
+        if let Some(syns) = xml::child(n, "Synapses") {
+            synapses.extend(xml::children(syns, "Synapse").map(|s| (nid.clone(), s)));
         }
     }
+    for (post, s) in synapses {
+        let ty = xml::opt_text(s, "Type").unwrap_or("Regular");
+        if ty != "Regular" {
+            asm.report.push(
+                Disposition::Lost,
+                ItemKind::FiringRateSynapse,
+                "",
+                element(s),
+                format!("firing-rate synapse of type {ty}; only the Regular type is imported"),
+            );
+            continue;
+        }
+        if !xml::flag_or(s, "Enabled", true)? {
+            asm.report.push(
+                Disposition::Ignored,
+                ItemKind::FiringRateSynapse,
+                "",
+                element(s),
+                "disabled firing-rate synapse",
+            );
+            continue;
+        }
+        let from = xml::req(s, "FromID")?;
+        let syn = RateSynapse {
+            id: xml::opt_text(s, "ID")
+                .map_or_else(|| format!("{post}:{}", xml::own_text(from)), str::to_string),
+            pre: id(s, "FromID")?,
+            post,
+            weight: xml::num(s, "Weight")?,
+            element: element(s),
+        };
+        asm.add_rate_synapse(syn, from)?;
+    }
+    Ok(())
 }
 
 fn read_connexion(cx: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportError> {
@@ -197,8 +277,35 @@ fn read_adapter(a: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportErr
     let tgt_type = xml::opt_text(a, "TargetDataType").map(str::to_string);
     let src_node = xml::child(a, "SourceID").unwrap_or(a);
     let tgt_node = xml::child(a, "TargetID").unwrap_or(a);
+    // A firing-rate neuron that was not imported, or its rate: reported.
+    let lost_rate = |neuron: &str, what: &str, asm: &mut Assembly<'_>| {
+        let why = match asm.fr_neurons.get(neuron) {
+            Some(n) => format!("adapter {what} firing-rate neuron `{n}`, which is not imported"),
+            None => return false,
+        };
+        asm.report.push(
+            Disposition::Lost,
+            ItemKind::Adapter,
+            name.clone(),
+            element(a),
+            why,
+        );
+        true
+    };
     let dir = match (src_module, tgt_module) {
-        ("AnimatLab", "IntegrateFireSim") => {
+        ("AnimatLab", "FiringRateSim") if lost_rate(&tgt, "into", asm) => return Ok(()),
+        ("FiringRateSim", "AnimatLab") if lost_rate(&src, "from", asm) => return Ok(()),
+        ("FiringRateSim", "AnimatLab") if src_type != "MembraneVoltage" => {
+            asm.report.push(
+                Disposition::Lost,
+                ItemKind::Adapter,
+                name,
+                element(a),
+                format!("{src_type} output of a firing-rate neuron; only its membrane voltage is imported"),
+            );
+            return Ok(());
+        }
+        ("AnimatLab", "IntegrateFireSim" | "FiringRateSim") => {
             asm.require_part(&src, src_node)?;
             asm.require_neuron(&tgt, tgt_node)?;
             AdapterDir::Sensor {
@@ -207,7 +314,7 @@ fn read_adapter(a: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportErr
                 neuron: tgt,
             }
         }
-        ("IntegrateFireSim", "AnimatLab") => {
+        ("IntegrateFireSim" | "FiringRateSim", "AnimatLab") => {
             asm.require_neuron(&src, src_node)?;
             asm.require_part(&tgt, tgt_node)?;
             AdapterDir::Motor {
@@ -223,7 +330,7 @@ fn read_adapter(a: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportErr
                 ItemKind::Adapter,
                 name,
                 element(a),
-                format!("adapter from {s} to {t}; only adapters between the body and IntegrateFireSim neurons are imported"),
+                format!("adapter from {s} to {t}; only adapters between the body and neurons are imported"),
             );
             return Ok(());
         }

@@ -7,8 +7,8 @@ use roxmltree::Node;
 
 use crate::error::{ErrorKind, ImportError};
 use crate::model::{
-    Adapter, AdapterDir, BodyPart, Connection, Format, Model, Neuron, PulseStimulus, SynapseKind,
-    SynapseType, TonicStimulus,
+    Adapter, AdapterDir, BodyPart, Connection, Format, Model, Neuron, PulseStimulus, RateNeuron,
+    RateSynapse, SynapseKind, SynapseType, TonicStimulus,
 };
 use crate::read::element;
 use crate::report::{Disposition, ImportReport, ItemKind};
@@ -109,6 +109,8 @@ impl<'r> Assembly<'r> {
                 body_parts: Vec::new(),
                 stimuli: Vec::new(),
                 pulses: Vec::new(),
+                rate_neurons: Vec::new(),
+                rate_synapses: Vec::new(),
             },
             report,
             parts: BTreeMap::new(),
@@ -140,6 +142,48 @@ impl<'r> Assembly<'r> {
         }
         self.model.neurons.push(n);
         Ok(())
+    }
+
+    /// Adds a firing-rate neuron: a target for adapters and stimuli like any neuron.
+    pub(crate) fn add_rate_neuron(
+        &mut self,
+        n: RateNeuron,
+        node: Node<'_, '_>,
+    ) -> Result<(), ImportError> {
+        if !self.neurons.insert(n.id.clone()) {
+            return Err(duplicate(&n.id, node));
+        }
+        self.model.rate_neurons.push(n);
+        Ok(())
+    }
+
+    /// Adds a firing-rate synapse between two firing-rate neurons; one from a firing-rate
+    /// neuron that was not imported is reported.
+    pub(crate) fn add_rate_synapse(
+        &mut self,
+        s: RateSynapse,
+        pre_node: Node<'_, '_>,
+    ) -> Result<(), ImportError> {
+        let imported = |id: &str| self.model.rate_neurons.iter().any(|n| n.id == id);
+        if imported(&s.pre) && imported(&s.post) {
+            self.model.rate_synapses.push(s);
+            return Ok(());
+        }
+        let end = if imported(&s.pre) { &s.post } else { &s.pre };
+        match self.fr_neurons.get(end) {
+            Some(name) => {
+                let why = format!("firing-rate synapse of `{name}`, which is not imported");
+                self.report.push(
+                    Disposition::Lost,
+                    ItemKind::FiringRateSynapse,
+                    "",
+                    s.element,
+                    why,
+                );
+                Ok(())
+            }
+            None => Err(dangling("firing-rate neuron", end, pre_node)),
+        }
     }
 
     /// Adds a connection whose ends and type must exist. `declared` is the `.asim`

@@ -31,7 +31,8 @@ use spinal_syntax::source::{FileId, Span};
 
 use crate::assemble::fmt_num;
 use crate::model::{
-    AdapterDir, Format, Gain, GainShape, IfModule, Model, Neuron, PartKind, SynapseKind,
+    AdapterDir, Format, Gain, GainShape, IfModule, Model, Neuron, PartKind, RateNeuron,
+    RateSynapse, SynapseKind,
 };
 use crate::report::{Disposition, ImportReport, ItemKind as RItem};
 
@@ -221,6 +222,8 @@ pub(crate) fn emit(model: &Model, file: &str, report: &mut ImportReport) -> Ast 
         items.push(it);
     }
 
+    items.extend(rate_neuron_items(model, &neuron_names, &tonic, report));
+
     // Synapse types (those in use), then the connections.
     let mut type_names: BTreeMap<&str, String> = BTreeMap::new();
     let mut types: Vec<&crate::model::SynapseType> = model.synapse_types.iter().collect();
@@ -286,6 +289,8 @@ pub(crate) fn emit(model: &Model, file: &str, report: &mut ImportReport) -> Ast 
         }
         items.push(it);
     }
+
+    items.extend(rate_synapse_items(model, &neuron_names, &mut names, report));
 
     // Sensor and motor bindings.
     let mut first = true;
@@ -436,12 +441,175 @@ fn is_keyword(s: &str) -> bool {
 
 /// Neuron names, assigned in (slug, ID) order.
 fn neuron_names(model: &Model, names: &mut Names) -> BTreeMap<String, String> {
-    let mut order: Vec<&Neuron> = model.neurons.iter().collect();
-    order.sort_by(|a, b| (slug(&a.name), &a.id).cmp(&(slug(&b.name), &b.id)));
+    let mut order: Vec<(&str, &str)> = model
+        .neurons
+        .iter()
+        .map(|n| (n.name.as_str(), n.id.as_str()))
+        .chain(
+            model
+                .rate_neurons
+                .iter()
+                .map(|n| (n.name.as_str(), n.id.as_str())),
+        )
+        .collect();
+    order.sort_by(|a, b| (slug(a.0), a.1).cmp(&(slug(b.0), b.1)));
     order
         .into_iter()
-        .map(|n| (n.id.clone(), names.unique(&n.name, "n")))
+        .map(|(name, id)| (id.to_string(), names.unique(name, "n")))
         .collect()
+}
+
+/// The firing-rate neurons as graded neurons (`C = Cn`, `g_leak = Gn`, `E_rest = Vrest`,
+/// `I = ExternalI` plus tonic stimuli), with what their graded form leaves out reported.
+fn rate_neuron_items(
+    model: &Model,
+    neuron_names: &BTreeMap<String, String>,
+    tonic: &BTreeMap<&str, f64>,
+    report: &mut ImportReport,
+) -> Vec<Item> {
+    let mut order: Vec<&RateNeuron> = model.rate_neurons.iter().collect();
+    order.sort_by_key(|n| neuron_names.get(&n.id));
+    let mut items = Vec::new();
+    for n in order {
+        let Some(name) = neuron_names.get(&n.id) else {
+            continue;
+        };
+        let i = n.external_i + tonic.get(n.id.as_str()).copied().unwrap_or(0.0);
+        let params = vec![
+            param("C", quantity(n.c, "nF")),
+            param("g_leak", quantity(n.g, "nS")),
+            param("E_rest", quantity(n.v_rest, "mV")),
+            param("I", quantity(i, "nA")),
+        ];
+        let mut it = item(ItemKind::Neuron(NeuronDecl {
+            name: ident(name),
+            index: None,
+            base: ident("graded"),
+            params,
+        }));
+        it.trivia.trailing = Some(id_comment(&n.id, &n.name, name));
+        if items.is_empty() {
+            it.trivia.leading = vec![
+                String::new(),
+                "// AnimatLab firing-rate neurons: graded membranes (C = Cn, g_leak = Gn); the"
+                    .to_string(),
+                "// rate is the transmission of their synapses (`I_max`, `V_lo` = threshold)."
+                    .to_string(),
+            ];
+        }
+        items.push(it);
+        report.counts.graded_neurons += 1;
+        let mut approx = |why: String| {
+            report.push(
+                Disposition::Approximated,
+                RItem::FiringRateNeuron,
+                n.name.clone(),
+                n.element.clone(),
+                why,
+            );
+        };
+        if n.noise != 0.0 {
+            approx(format!(
+                "membrane noise of ±{} mV is left out",
+                fmt_num(n.noise * 1e3)
+            ));
+        }
+        if n.rel_accom != 0.0 {
+            approx(
+                "threshold accommodation is left out; the rate keeps its resting threshold".into(),
+            );
+        }
+        if n.f_min != 0.0 {
+            approx(format!(
+                "the rate jumps to Fmin = {} at threshold; imported as a ramp that reaches it there",
+                fmt_num(n.f_min)
+            ));
+        }
+    }
+    items
+}
+
+/// The firing-rate synapses as current graded synapses: `I_max` = the weight, transmission
+/// from the presynaptic rate's zero to its saturation.
+fn rate_synapse_items(
+    model: &Model,
+    neuron_names: &BTreeMap<String, String>,
+    names: &mut Names,
+    report: &mut ImportReport,
+) -> Vec<Item> {
+    let pre_of = |id: &str| model.rate_neurons.iter().find(|n| n.id == id);
+    let mut conns: Vec<(&String, &String, &RateSynapse, &RateNeuron)> = Vec::new();
+    for s in &model.rate_synapses {
+        let (Some(from), Some(to), Some(pre)) = (
+            neuron_names.get(&s.pre),
+            neuron_names.get(&s.post),
+            pre_of(&s.pre),
+        ) else {
+            continue;
+        };
+        if !(pre.gain > 0.0 && pre.gain.is_finite()) {
+            report.push(
+                Disposition::Lost,
+                RItem::FiringRateSynapse,
+                "",
+                s.element.clone(),
+                format!(
+                    "firing-rate synapse from `{}`, whose gain {} gives no rate",
+                    pre.name,
+                    fmt_num(pre.gain)
+                ),
+            );
+            continue;
+        }
+        conns.push((from, to, s, pre));
+    }
+    if conns.is_empty() {
+        return Vec::new();
+    }
+    conns.sort_by(|a, b| (a.0, a.1, &a.2.id).cmp(&(b.0, b.1, &b.2.id)));
+    let tname = names.unique("animatlab_rate", "syn");
+    let mut items = Vec::new();
+    let mut ty = item(ItemKind::Synapse(SynapseDecl {
+        name: ident(&tname),
+        base: ident("graded"),
+        params: vec![
+            param("E_syn", quantity(0.0, "mV")),
+            param("g_max", quantity(0.0, "uS")),
+        ],
+    }));
+    ty.trivia.leading = vec![
+        String::new(),
+        "// AnimatLab firing-rate synapses: the target receives rate · weight, whatever its"
+            .to_string(),
+        "// potential; the rate rises from 0 at threshold to 1 at threshold + 1/Gain.".to_string(),
+    ];
+    items.push(ty);
+    for (from, to, s, pre) in conns {
+        let v_lo = pre.v_rest + pre.v_th - pre.f_min / pre.gain;
+        let v_hi = v_lo + 1.0 / pre.gain;
+        let mut it = item(ItemKind::Connection(ast::Connection {
+            from: path(from),
+            arrow: Arrow {
+                kind: if s.weight < 0.0 {
+                    ArrowKind::Inhibit
+                } else {
+                    ArrowKind::Excite
+                },
+                span: Span::default(),
+            },
+            to: path(to),
+            synapse: ident(&tname),
+            params: vec![
+                param("I_max", quantity(s.weight, "nA")),
+                param("V_lo", quantity(v_lo, "mV")),
+                param("V_hi", quantity(v_hi, "mV")),
+            ],
+        }));
+        it.trivia.trailing = Some(format!("// animatlab {}", comment_safe(&s.id)));
+        items.push(it);
+        report.counts.graded_synapses += 1;
+    }
+    items
 }
 
 /// Keeps a comment on one line.

@@ -409,6 +409,52 @@ pub struct PulseStimulus {
     pub element: Element,
 }
 
+/// A firing-rate neuron of AnimatLab's FiringRateSim (SI): `Cn dVn/dt = I − Gn Vn`, with `Vn`
+/// measured from `Vrest`, and its rate `f = clamp(Gain (Vn − Vth) + Fmin, 0, 1)` at or above
+/// the threshold `Vth` (measured from rest), 0 below it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RateNeuron {
+    /// AnimatLab ID.
+    pub id: String,
+    /// Display name.
+    pub name: String,
+    /// Membrane capacitance (F).
+    pub c: f64,
+    /// Membrane conductance (S).
+    pub g: f64,
+    /// Resting potential (V).
+    pub v_rest: f64,
+    /// Threshold above rest (V).
+    pub v_th: f64,
+    /// Rate per volt above threshold (1/V).
+    pub gain: f64,
+    /// Rate at threshold.
+    pub f_min: f64,
+    /// Constant injected current (A).
+    pub external_i: f64,
+    /// Width of the uniform membrane-potential noise (V).
+    pub noise: f64,
+    /// Relative threshold accommodation.
+    pub rel_accom: f64,
+    /// Where it was read.
+    pub element: Element,
+}
+
+/// A firing-rate synapse: the target receives `f_pre · weight`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RateSynapse {
+    /// AnimatLab ID.
+    pub id: String,
+    /// Presynaptic rate neuron ID.
+    pub pre: String,
+    /// Postsynaptic rate neuron ID.
+    pub post: String,
+    /// Current at full rate (A).
+    pub weight: f64,
+    /// Where it was read.
+    pub element: Element,
+}
+
 /// The neural content of one AnimatLab file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
@@ -436,6 +482,10 @@ pub struct Model {
     pub stimuli: Vec<TonicStimulus>,
     /// Current stimuli on for part of the simulation, sorted by ID.
     pub pulses: Vec<PulseStimulus>,
+    /// Firing-rate neurons, sorted by ID.
+    pub rate_neurons: Vec<RateNeuron>,
+    /// Firing-rate synapses, sorted by ID.
+    pub rate_synapses: Vec<RateSynapse>,
 }
 
 impl Model {
@@ -482,5 +532,7 @@ impl Model {
         self.body_parts.sort_by(|a, b| a.id.cmp(&b.id));
         self.stimuli.sort_by(|a, b| a.id.cmp(&b.id));
         self.pulses.sort_by(|a, b| a.id.cmp(&b.id));
+        self.rate_neurons.sort_by(|a, b| a.id.cmp(&b.id));
+        self.rate_synapses.sort_by(|a, b| a.id.cmp(&b.id));
     }
 }

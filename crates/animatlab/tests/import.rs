@@ -1126,3 +1126,76 @@ fn a_project_repetitive_current_is_a_train_of_the_clock() {
     assert!(imp.text.contains(line), "no `{line}` in:\n{}", imp.text);
     round_trip("repetitive_aproj", &imp);
 }
+
+/// `minimal.asim` with a FiringRateSim module of two Regular neurons: `Drive` (10 nA of its
+/// own) inhibits `Out` through a −30 nA synapse.
+fn rate_asim(drive_extra: &str) -> String {
+    let old = "<Neurons>\n<Neuron>\n<ID>fr-1</ID>\n<Name>Rate Cell</Name>\n<Type>Regular</Type>";
+    let text = fixture("minimal.asim");
+    assert!(text.contains(old), "the fixture changed");
+    let neuron = |id: &str, name: &str, external: &str, extra: &str, syn: &str| {
+        format!(
+            "<Neuron>\n<ID>{id}</ID>\n<Name>{name}</Name>\n<Type>Regular</Type>\n<Enabled>True</Enabled>\n\
+             <Cn>1e-008</Cn>\n<Gn>1e-007</Gn>\n<Vrest>-0.07</Vrest>\n<Vth>0</Vth>\n<Fmin>0</Fmin>\n\
+             <Gain>10</Gain>\n<ExternalI>{external}</ExternalI>\n{extra}<Synapses>{syn}</Synapses>\n</Neuron>\n"
+        )
+    };
+    let module = neuron("fr-drive", "Drive", "1e-008", drive_extra, "")
+        + &neuron(
+            "fr-out",
+            "Out",
+            "0",
+            "",
+            "\n<Synapse>\n<ID>fr-syn</ID>\n<Type>Regular</Type>\n<FromID>fr-drive</FromID>\n<Weight>-3e-008</Weight>\n</Synapse>\n",
+        );
+    text.replacen(old, &format!("<Neurons>\n{module}<Neuron>\n<ID>fr-1</ID>\n<Name>Rate Cell</Name>\n<Type>Regular</Type>"), 1)
+}
+
+/// FiringRateSim neurons become graded membranes and their synapses current synapses whose
+/// transmission is the presynaptic rate: driven to saturation, `Drive` holds `Out` 300 mV
+/// below rest (30 nA over 100 nS), as AnimatLab's `Cn dVn/dt = I − Gn Vn` with the rate
+/// clamped at 1 does.
+#[test]
+fn firing_rate_neurons_are_graded_membranes_with_current_synapses() {
+    let imp = import_ok("minimal.asim", &rate_asim(""));
+    for line in [
+        "neuron drive : graded { C = 10 nF  g_leak = 100 nS  E_rest = -70 mV  I = 10 nA }",
+        "drive -| out : animatlab_rate { I_max = -30 nA  V_lo = -70 mV  V_hi = 30 mV }",
+    ] {
+        assert!(imp.text.contains(line), "no `{line}` in:\n{}", imp.text);
+    }
+    // The fixture's own rate cell lacks its parameters: reported, with its synapse.
+    assert_eq!(
+        imp.report
+            .count(ItemKind::FiringRateNeuron, Disposition::Lost),
+        1
+    );
+    let compiled = spinal_net::compile(&round_trip("rate", &imp));
+    let idx = |name: &str| {
+        compiled
+            .neuron_names
+            .iter()
+            .position(|n| n == name)
+            .unwrap()
+    };
+    let mut k = spinal_kernel::Kernel::new(&compiled.spec).expect("valid spec");
+    for _ in 0..(2.0 / k.dt()).round() as usize {
+        k.step().expect("no divergence");
+    }
+    let v = |n: &str| k.voltage(spinal_kernel::NeuronId(idx(n) as u32));
+    // τ = 0.1 s: after 2 s the membranes sit at their steady states.
+    assert!((v("drive") - 0.03).abs() < 1e-6, "drive {}", v("drive"));
+    assert!((v("out") - (-0.37)).abs() < 1e-6, "out {}", v("out"));
+    // Noise and accommodation are not part of the graded form: said so.
+    let imp = import_ok(
+        "minimal.asim",
+        &rate_asim("<VNoiseMax>0.001</VNoiseMax>\n<RelativeAccom>0.3</RelativeAccom>\n"),
+    );
+    assert_eq!(
+        imp.report
+            .count(ItemKind::FiringRateNeuron, Disposition::Approximated),
+        2,
+        "{}",
+        imp.report.render()
+    );
+}
