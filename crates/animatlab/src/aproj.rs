@@ -11,7 +11,9 @@ use roxmltree::{Document, Node};
 
 use crate::assemble::{dangling, read_timing, Assembly, CurrentKind, StimulusWindow};
 use crate::error::{ErrorKind, ImportError};
-use crate::model::{Adapter, AdapterDir, Connection, Format, Model, SynapseType};
+use crate::model::{
+    Adapter, AdapterDir, Connection, Format, Model, RateNeuron, RateSynapse, SynapseType,
+};
 use crate::read::{self, element, id, Fmt};
 use crate::report::{Disposition, ImportReport, ItemKind};
 use crate::xml;
@@ -98,17 +100,7 @@ pub(crate) fn read(
         read_synapse(l, &mut asm, &diagram)?;
     }
     for l in diagram.fr_synapses.clone() {
-        for end in ["OriginID", "DestinationID"] {
-            let n = xml::req(l, end)?;
-            resolve(xml::own_text(n), n, &diagram)?;
-        }
-        asm.report.push(
-            Disposition::Lost,
-            ItemKind::FiringRateSynapse,
-            xml::opt_text(l, "Text").unwrap_or(""),
-            element(l),
-            "firing-rate synapse; spinal has no firing-rate model",
-        );
+        read_rate_synapse(l, &mut asm, &diagram)?;
     }
     let adapters: Vec<Node<'_, '_>> = diagram
         .nodes
@@ -241,20 +233,7 @@ fn walk<'a, 'i>(
                         let neuron = read::neuron(Fmt::Aproj, n, module, asm.report)?;
                         asm.add_neuron(neuron, n)?;
                     }
-                    Role::FrNeuron => {
-                        let name = xml::opt_text(n, "Text").unwrap_or("").to_string();
-                        asm.fr_neurons.insert(node_id.clone(), name.clone());
-                        asm.report.push(
-                            Disposition::Lost,
-                            ItemKind::FiringRateNeuron,
-                            name,
-                            element(n),
-                            format!(
-                                "firing-rate neuron ({}); spinal has no firing-rate model",
-                                class.rsplit('.').next().unwrap_or(class)
-                            ),
-                        );
-                    }
+                    Role::FrNeuron => read_rate_neuron(n, &node_id, class, asm)?,
                     _ => {}
                 }
                 if d.nodes.insert(node_id.clone(), (role, n)).is_some() {
@@ -321,6 +300,98 @@ fn resolve<'a, 'i>(
         "off-page connectors form a loop",
         at,
     ))
+}
+
+/// A firing-rate neuron of the diagram: the Normal class is imported (its `Vth` is absolute
+/// in the GUI), the others reported.
+fn read_rate_neuron(
+    n: Node<'_, '_>,
+    node_id: &str,
+    class: &str,
+    asm: &mut Assembly<'_>,
+) -> Result<(), ImportError> {
+    let name = xml::opt_text(n, "Text").unwrap_or("").to_string();
+    let kind = class.rsplit('.').next().unwrap_or(class);
+    let enabled = xml::flag_or(n, "Enabled", true)?;
+    let why = if kind != "Normal" {
+        Some((
+            Disposition::Lost,
+            format!("firing-rate neuron ({kind}); only the Normal class is imported"),
+        ))
+    } else if !enabled {
+        Some((
+            Disposition::Ignored,
+            "disabled firing-rate neuron".to_string(),
+        ))
+    } else {
+        None
+    };
+    if let Some((d, why)) = why {
+        asm.fr_neurons.insert(node_id.to_string(), name.clone());
+        asm.report
+            .push(d, ItemKind::FiringRateNeuron, name, element(n), why);
+        return Ok(());
+    }
+    let opt = |f: &str| xml::child(n, f).map(xml::scaled_value).transpose();
+    let v_rest = xml::scaled(n, "Vrest")?;
+    let neuron = RateNeuron {
+        id: node_id.to_string(),
+        name,
+        c: xml::scaled(n, "Cm")?,
+        g: xml::scaled(n, "Gm")?,
+        v_rest,
+        v_th: xml::scaled(n, "Vth")? - v_rest,
+        gain: xml::scaled(n, "Gain")?,
+        f_min: opt("Fmin")?.unwrap_or(0.0),
+        external_i: 0.0,
+        noise: opt("VNoiseMax")?.unwrap_or(0.0),
+        rel_accom: opt("RelativeAccommodation")?.unwrap_or(0.0),
+        element: element(n),
+    };
+    asm.add_rate_neuron(neuron, n)
+}
+
+/// A firing-rate synapse link: the Normal class between imported neurons.
+fn read_rate_synapse(
+    l: Node<'_, '_>,
+    asm: &mut Assembly<'_>,
+    d: &Diagram<'_, '_>,
+) -> Result<(), ImportError> {
+    let o = xml::req(l, "OriginID")?;
+    let t = xml::req(l, "DestinationID")?;
+    let (pre, _, _) = resolve(xml::own_text(o), o, d)?;
+    let (post, _, _) = resolve(xml::own_text(t), t, d)?;
+    let class = xml::opt_text(l, "ClassName").unwrap_or("");
+    let kind = class.rsplit('.').next().unwrap_or(class);
+    let text = xml::opt_text(l, "Text").unwrap_or("").to_string();
+    if kind != "Normal" {
+        asm.report.push(
+            Disposition::Lost,
+            ItemKind::FiringRateSynapse,
+            text,
+            element(l),
+            format!("firing-rate synapse ({kind}); only the Normal class is imported"),
+        );
+        return Ok(());
+    }
+    if !xml::flag_or(l, "Enabled", true)? {
+        asm.report.push(
+            Disposition::Ignored,
+            ItemKind::FiringRateSynapse,
+            text,
+            element(l),
+            "disabled firing-rate synapse",
+        );
+        return Ok(());
+    }
+    let s = RateSynapse {
+        id: id(l, "ID")?,
+        pre,
+        post,
+        weight: xml::scaled(l, "Weight")?,
+        element: element(l),
+    };
+    asm.add_rate_synapse(s, o)
 }
 
 fn read_synapse(
@@ -396,37 +467,41 @@ fn read_adapter(
         "PhysicalToNodeAdapter" => {
             let part = body_part(o_role, o_node, o, asm)?;
             match t_role {
-                Role::IfNeuron => AdapterDir::Sensor {
+                Role::FrNeuron if asm.fr_neurons.contains_key(&dest) => {
+                    lost(
+                        asm,
+                        format!(
+                            "{data_type} sensor into a firing-rate neuron that is not imported"
+                        ),
+                    );
+                    return Ok(());
+                }
+                Role::IfNeuron | Role::FrNeuron => AdapterDir::Sensor {
                     part,
                     data_type,
                     neuron: dest,
                 },
-                Role::FrNeuron => {
-                    lost(
-                        asm,
-                        format!("{data_type} sensor into a firing-rate neuron; not imported"),
-                    );
-                    return Ok(());
-                }
                 _ => return Err(not_a(t_node, t, "neuron")),
             }
         }
         "NodeToPhysicalAdapter" => {
             let part = body_part(t_role, t_node, t, asm)?;
             match o_role {
-                Role::IfNeuron => AdapterDir::Motor {
+                Role::FrNeuron
+                    if asm.fr_neurons.contains_key(&origin) || data_type != "MembraneVoltage" =>
+                {
+                    lost(
+                        asm,
+                        format!("{data_type} output of a firing-rate neuron; only the membrane voltage of an imported one is"),
+                    );
+                    return Ok(());
+                }
+                Role::IfNeuron | Role::FrNeuron => AdapterDir::Motor {
                     neuron: origin,
                     data_type,
                     part,
                     target_data_type,
                 },
-                Role::FrNeuron => {
-                    lost(
-                        asm,
-                        format!("{data_type} output of a firing-rate neuron; not imported"),
-                    );
-                    return Ok(());
-                }
                 _ => return Err(not_a(o_node, o, "neuron")),
             }
         }

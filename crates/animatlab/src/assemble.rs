@@ -268,7 +268,7 @@ impl<'r> Assembly<'r> {
                 ItemKind::Stimulus,
                 name,
                 element(node),
-                format!("{what} stimulus; only constant currents into integrate-and-fire neurons are imported"),
+                format!("{what} stimulus; only current stimuli into neurons are imported"),
             );
         } else {
             self.report.push(

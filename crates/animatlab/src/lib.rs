@@ -2,8 +2,9 @@
 //! spinal source.
 //!
 //! The import runs in two stages:
-//! 1. [`read_model`]: XML → [`model::Model`], a typed record of the IntegrateFireSim
-//!    content (neurons, synapse types, connections, adapters, current stimuli) in SI units,
+//! 1. [`read_model`]: XML → [`model::Model`], a typed record of the IntegrateFireSim and
+//!    FiringRateSim content (neurons, synapse types, connections, firing-rate neurons and
+//!    synapses, adapters, current stimuli) in SI units,
 //!    with every ID checked and every element that is left out listed in an
 //!    [`ImportReport`].
 //! 2. [`import`]: the model → a `spinal_syntax` AST and its canonical text (the network

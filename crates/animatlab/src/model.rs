@@ -474,11 +474,11 @@ pub struct Model {
     pub synapse_types: Vec<SynapseType>,
     /// IF connections, sorted by ID.
     pub connections: Vec<Connection>,
-    /// Adapters between the body and IF neurons, sorted by ID.
+    /// Adapters between the body and neurons (IF or firing-rate), sorted by ID.
     pub adapters: Vec<Adapter>,
     /// Body parts the adapters refer to, sorted by ID.
     pub body_parts: Vec<BodyPart>,
-    /// Constant tonic stimuli into IF neurons, sorted by ID.
+    /// Constant tonic stimuli into neurons, sorted by ID.
     pub stimuli: Vec<TonicStimulus>,
     /// Current stimuli on for part of the simulation, sorted by ID.
     pub pulses: Vec<PulseStimulus>,

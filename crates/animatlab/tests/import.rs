@@ -640,9 +640,10 @@ fn stretch_reflex_sample() {
     };
     let imp = import_ok("StretchReflex.aproj", &text);
     let c = imp.report.counts;
+    // Four integrate-and-fire graded neurons and two firing-rate ones.
     assert_eq!(
         (c.spiking_neurons, c.graded_neurons),
-        (4, 4),
+        (4, 6),
         "{}",
         imp.report.render()
     );
@@ -669,7 +670,14 @@ fn stretch_reflex_sample() {
         );
         assert!(close(n.v_rest, -0.1) && close(n.tau, 0.1));
     }
-    assert_eq!(lost(&imp, ItemKind::FiringRateNeuron), 2);
+    assert_eq!(lost(&imp, ItemKind::FiringRateNeuron), 0);
+    let rate: Vec<&str> = imp
+        .model
+        .rate_neurons
+        .iter()
+        .map(|n| n.name.as_str())
+        .collect();
+    assert_eq!(rate, ["NB MN", "NT MN"]);
     assert_eq!(imp.model.connections.len(), 4);
     assert_eq!(c.spiking_synapses, 4);
     // 8 adapter nodes: each imported or reported.
@@ -692,13 +700,23 @@ fn contact_sensor_sample() {
     };
     let imp = import_ok("ContactSensor.aproj", &text);
     let c = imp.report.counts;
-    assert_eq!((c.spiking_neurons, c.graded_neurons), (2, 0));
-    assert_eq!(lost(&imp, ItemKind::FiringRateNeuron), 4);
-    // The FR synapse Ground → Arm Down goes through an OffPage node.
-    assert_eq!(lost(&imp, ItemKind::FiringRateSynapse), 1);
-    // 6 adapters: JointRotation → AEP and PEP imported; the four on FR neurons reported.
-    assert_eq!(c.sensors, 2, "{}", imp.report.render());
-    assert_eq!(lost(&imp, ItemKind::Adapter), 4, "{}", imp.report.render());
+    // Four firing-rate neurons, as graded membranes.
+    assert_eq!((c.spiking_neurons, c.graded_neurons), (2, 4));
+    assert_eq!(lost(&imp, ItemKind::FiringRateNeuron), 0);
+    // The FR synapse Ground → Arm Down goes through an OffPage node: −30 nA, the rate of
+    // `Ground` (threshold at its rest 0 mV, gain 10 /V) from 0 to 100 mV.
+    assert_eq!(
+        (c.graded_synapses, lost(&imp, ItemKind::FiringRateSynapse)),
+        (1, 0)
+    );
+    let line = "ground -| arm_down : animatlab_rate { I_max = -30 nA  V_lo = 0 mV  V_hi = 100 mV }";
+    assert!(imp.text.contains(line), "no `{line}` in:\n{}", imp.text);
+    // 6 adapters: JointRotation → AEP, PEP and LJA and ContactCount → Ground imported; the
+    // two FiringFrequency outputs of FR neurons (to the arm's motor) reported.
+    assert_eq!(c.sensors, 4, "{}", imp.report.render());
+    assert_eq!(lost(&imp, ItemKind::Adapter), 2, "{}", imp.report.render());
+    // The three stimuli into FR neurons are clock windows now.
+    assert_eq!(c.pulse_stimuli, 3);
     round_trip("contact_sensor", &imp);
 }
 
@@ -902,7 +920,14 @@ fn every_sample_reads_the_same_with_read_model_and_is_deterministic() {
             .iter()
             .filter(|i| matches!(i.kind, AItem::Neuron(_)))
             .count();
-        assert_eq!(ids, a.model.neurons.len());
+        assert_eq!(ids, a.model.neurons.len() + a.model.rate_neurons.len());
+        for n in &a.model.rate_neurons {
+            assert!(
+                a.text.contains(&format!("// animatlab {}", n.id)),
+                "{name}: {}",
+                n.id
+            );
+        }
         // Quantities keep units the language knows.
         for i in &a.ast.items {
             if let AItem::Neuron(n) = &i.kind {
