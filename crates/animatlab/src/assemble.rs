@@ -144,15 +144,49 @@ impl<'r> Assembly<'r> {
         Ok(())
     }
 
-    /// Adds a firing-rate neuron: a target for adapters and stimuli like any neuron.
+    /// Adds a firing-rate neuron: a target for adapters and stimuli like any neuron. One
+    /// whose membrane is not one (capacitance or conductance not positive, a value not a
+    /// number) is reported, as are references to it.
     pub(crate) fn add_rate_neuron(
         &mut self,
         n: RateNeuron,
         node: Node<'_, '_>,
     ) -> Result<(), ImportError> {
-        if !self.neurons.insert(n.id.clone()) {
+        if self.neurons.contains(&n.id) || self.fr_neurons.contains_key(&n.id) {
             return Err(duplicate(&n.id, node));
         }
+        let finite = [
+            n.v_rest,
+            n.v_th,
+            n.gain,
+            n.f_min,
+            n.external_i,
+            n.noise,
+            n.rel_accom,
+        ]
+        .iter()
+        .all(|v| v.is_finite());
+        let why = if !(n.c > 0.0 && n.c.is_finite()) {
+            Some(format!("a capacitance Cn of {} F", fmt_num(n.c)))
+        } else if !(n.g > 0.0 && n.g.is_finite()) {
+            Some(format!("a conductance Gn of {} S", fmt_num(n.g)))
+        } else if !finite {
+            Some("a value that is not a number".to_string())
+        } else {
+            None
+        };
+        if let Some(why) = why {
+            self.fr_neurons.insert(n.id.clone(), n.name.clone());
+            self.report.push(
+                Disposition::Lost,
+                ItemKind::FiringRateNeuron,
+                n.name,
+                n.element,
+                format!("firing-rate neuron with {why}; not imported"),
+            );
+            return Ok(());
+        }
+        self.neurons.insert(n.id.clone());
         self.model.rate_neurons.push(n);
         Ok(())
     }

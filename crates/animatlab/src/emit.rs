@@ -547,14 +547,24 @@ fn rate_synapse_items(
         ) else {
             continue;
         };
-        if !(pre.gain > 0.0 && pre.gain.is_finite()) {
+        // A rate that saturates within a nanovolt of its threshold (or within the rounding
+        // of a threshold far from any membrane's) is a step, which a ramp cannot be.
+        let v_lo = pre.v_rest + pre.v_th - pre.f_min / pre.gain;
+        let ramp = 1.0 / pre.gain;
+        if !(pre.gain > 0.0
+            && ramp.is_finite()
+            && ramp >= 1e-9
+            && ramp > 1e-9 * v_lo.abs()
+            && s.weight.is_finite())
+        {
             report.push(
                 Disposition::Lost,
                 RItem::FiringRateSynapse,
                 "",
                 s.element.clone(),
                 format!(
-                    "firing-rate synapse from `{}`, whose gain {} gives no rate",
+                    "firing-rate synapse of weight {} A from `{}`, whose gain of {} /V is no ramp",
+                    fmt_num(s.weight),
                     pre.name,
                     fmt_num(pre.gain)
                 ),

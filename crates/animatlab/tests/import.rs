@@ -1223,4 +1223,23 @@ fn firing_rate_neurons_are_graded_membranes_with_current_synapses() {
         "{}",
         imp.report.render()
     );
+    // A membrane without capacitance is no neuron, and a rate that jumps from 0 to 1 within
+    // a nanovolt is no ramp: both reported, the network still checks.
+    let no_c = rate_asim("").replacen("<Cn>1e-008</Cn>", "<Cn>0</Cn>", 1);
+    let imp = import_ok("minimal.asim", &no_c);
+    let r = imp.report.render();
+    assert!(
+        r.contains("firing-rate neuron with a capacitance Cn of 0 F"),
+        "{r}"
+    );
+    assert!(r.contains("`Drive`, which is not imported"), "{r}");
+    round_trip("rate_no_c", &imp);
+    let step = rate_asim("").replacen("<Gain>10</Gain>", "<Gain>1e12</Gain>", 1);
+    let imp = import_ok("minimal.asim", &step);
+    assert!(
+        imp.report.render().contains("is no ramp"),
+        "{}",
+        imp.report.render()
+    );
+    round_trip("rate_step", &imp);
 }
