@@ -313,19 +313,7 @@ fn read_rate_neuron(
     let name = xml::opt_text(n, "Text").unwrap_or("").to_string();
     let kind = class.rsplit('.').next().unwrap_or(class);
     let enabled = xml::flag_or(n, "Enabled", true)?;
-    let why = if kind != "Normal" {
-        Some((
-            Disposition::Lost,
-            format!("firing-rate neuron ({kind}); only the Normal class is imported"),
-        ))
-    } else if !enabled {
-        Some((
-            Disposition::Ignored,
-            "disabled firing-rate neuron".to_string(),
-        ))
-    } else {
-        None
-    };
+    let why = Assembly::rate_item_unusable(kind, "Normal", enabled, None, "firing-rate neuron");
     if let Some((d, why)) = why {
         asm.fr_neurons.insert(node_id.to_string(), name.clone());
         asm.report
@@ -364,24 +352,11 @@ fn read_rate_synapse(
     let class = xml::opt_text(l, "ClassName").unwrap_or("");
     let kind = class.rsplit('.').next().unwrap_or(class);
     let text = xml::opt_text(l, "Text").unwrap_or("").to_string();
-    if kind != "Normal" {
-        asm.report.push(
-            Disposition::Lost,
-            ItemKind::FiringRateSynapse,
-            text,
-            element(l),
-            format!("firing-rate synapse ({kind}); only the Normal class is imported"),
-        );
-        return Ok(());
-    }
-    if !xml::flag_or(l, "Enabled", true)? {
-        asm.report.push(
-            Disposition::Ignored,
-            ItemKind::FiringRateSynapse,
-            text,
-            element(l),
-            "disabled firing-rate synapse",
-        );
+    let enabled = xml::flag_or(l, "Enabled", true)?;
+    let why = Assembly::rate_item_unusable(kind, "Normal", enabled, None, "firing-rate synapse");
+    if let Some((d, why)) = why {
+        asm.report
+            .push(d, ItemKind::FiringRateSynapse, text, element(l), why);
         return Ok(());
     }
     let s = RateSynapse {

@@ -136,24 +136,8 @@ fn read_fr_module(m: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportE
         let missing = ["Cn", "Gn", "Vth", "Fmin", "Gain", "ExternalI"]
             .into_iter()
             .find(|f| xml::child(n, f).is_none());
-        let why = if ty != "Regular" {
-            Some((
-                Disposition::Lost,
-                format!("firing-rate neuron of type {ty}; only the Regular type is imported"),
-            ))
-        } else if let Some(f) = missing {
-            Some((
-                Disposition::Lost,
-                format!("firing-rate neuron without <{f}> (AnimatLab would not load it)"),
-            ))
-        } else if !enabled {
-            Some((
-                Disposition::Ignored,
-                "disabled firing-rate neuron".to_string(),
-            ))
-        } else {
-            None
-        };
+        let why =
+            Assembly::rate_item_unusable(ty, "Regular", enabled, missing, "firing-rate neuron");
         if let Some((d, why)) = why {
             asm.fr_neurons.insert(nid, name.clone());
             for s in xml::child(n, "Synapses")
@@ -198,24 +182,11 @@ fn read_fr_module(m: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportE
     }
     for (post, s) in synapses {
         let ty = xml::opt_text(s, "Type").unwrap_or("Regular");
-        if ty != "Regular" {
-            asm.report.push(
-                Disposition::Lost,
-                ItemKind::FiringRateSynapse,
-                "",
-                element(s),
-                format!("firing-rate synapse of type {ty}; only the Regular type is imported"),
-            );
-            continue;
-        }
-        if !xml::flag_or(s, "Enabled", true)? {
-            asm.report.push(
-                Disposition::Ignored,
-                ItemKind::FiringRateSynapse,
-                "",
-                element(s),
-                "disabled firing-rate synapse",
-            );
+        let enabled = xml::flag_or(s, "Enabled", true)?;
+        let why = Assembly::rate_item_unusable(ty, "Regular", enabled, None, "firing-rate synapse");
+        if let Some((d, why)) = why {
+            asm.report
+                .push(d, ItemKind::FiringRateSynapse, "", element(s), why);
             continue;
         }
         let from = xml::req(s, "FromID")?;

@@ -144,6 +144,32 @@ impl<'r> Assembly<'r> {
         Ok(())
     }
 
+    /// Why a firing-rate neuron or synapse of class `class` is not imported: a class other
+    /// than `imported` (lost), disabled (no effect), or `missing` an element AnimatLab needs.
+    pub(crate) fn rate_item_unusable(
+        class: &str,
+        imported: &str,
+        enabled: bool,
+        missing: Option<&str>,
+        what: &str,
+    ) -> Option<(Disposition, String)> {
+        if class != imported {
+            Some((
+                Disposition::Lost,
+                format!("{what} ({class}); only the {imported} class is imported"),
+            ))
+        } else if let Some(f) = missing {
+            Some((
+                Disposition::Lost,
+                format!("{what} without <{f}> (AnimatLab would not load it)"),
+            ))
+        } else if !enabled {
+            Some((Disposition::Ignored, format!("disabled {what}")))
+        } else {
+            None
+        }
+    }
+
     /// Adds a firing-rate neuron: a target for adapters and stimuli like any neuron. One
     /// whose membrane is not one (capacitance or conductance not positive, a value not a
     /// number) is reported, as are references to it.
