@@ -71,9 +71,7 @@ pub(crate) fn read(
         report,
     );
     let sim = xml::req(root, "Simulation")?;
-    asm.model.sim_end = xml::child(sim, "SimEndTime")
-        .map(xml::scaled_value)
-        .transpose()?;
+    asm.model.sim_end = xml::opt_scaled(sim, "SimEndTime")?;
     let env = xml::req(sim, "Environment")?;
     asm.parts = crate::body::collect(env, asm.report)?;
 
@@ -320,7 +318,6 @@ fn read_rate_neuron(
             .push(d, ItemKind::FiringRateNeuron, name, element(n), why);
         return Ok(());
     }
-    let opt = |f: &str| xml::child(n, f).map(xml::scaled_value).transpose();
     let v_rest = xml::scaled(n, "Vrest")?;
     let neuron = RateNeuron {
         id: node_id.to_string(),
@@ -330,10 +327,10 @@ fn read_rate_neuron(
         v_rest,
         v_th: xml::scaled(n, "Vth")? - v_rest,
         gain: xml::scaled(n, "Gain")?,
-        f_min: opt("Fmin")?.unwrap_or(0.0),
+        f_min: xml::opt_scaled(n, "Fmin")?.unwrap_or(0.0),
         external_i: 0.0,
-        noise: opt("VNoiseMax")?.unwrap_or(0.0),
-        rel_accom: opt("RelativeAccommodation")?.unwrap_or(0.0),
+        noise: xml::opt_scaled(n, "VNoiseMax")?.unwrap_or(0.0),
+        rel_accom: xml::opt_scaled(n, "RelativeAccommodation")?.unwrap_or(0.0),
         element: element(n),
     };
     asm.add_rate_neuron(neuron, n)
@@ -556,9 +553,7 @@ fn read_stimulus(
         end: xml::scaled(s, "EndTime")?,
     };
     let on = xml::scaled(s, "CurrentOn")?;
-    let timing = read_timing(current_kind, on, |n| {
-        xml::child(s, n).map(xml::scaled_value).transpose()
-    })?;
+    let timing = read_timing(current_kind, on, |n| xml::opt_scaled(s, n))?;
     asm.add_current_stimulus(
         s,
         target_node,

@@ -20,9 +20,7 @@ pub(crate) fn read(
     let root = doc.root_element();
     let env = xml::req(root, "Environment")?;
     let mut asm = Assembly::new(name, Format::Asim, report);
-    asm.model.sim_end = xml::child(root, "SimEndTime")
-        .map(xml::number)
-        .transpose()?;
+    asm.model.sim_end = xml::opt_num(root, "SimEndTime")?;
     asm.parts = crate::body::collect(env, asm.report)?;
 
     let mut connexions: Vec<Node<'_, '_>> = Vec::new();
@@ -157,22 +155,13 @@ fn read_fr_module(m: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportE
             name: name.clone(),
             c: xml::num(n, "Cn")?,
             g: xml::num(n, "Gn")?,
-            v_rest: xml::child(n, "Vrest")
-                .map(xml::number)
-                .transpose()?
-                .unwrap_or(0.0),
+            v_rest: xml::opt_num(n, "Vrest")?.unwrap_or(0.0),
             v_th: xml::num(n, "Vth")?,
             gain: xml::num(n, "Gain")?,
             f_min: xml::num(n, "Fmin")?,
             external_i: xml::num(n, "ExternalI")?,
-            noise: xml::child(n, "VNoiseMax")
-                .map(xml::number)
-                .transpose()?
-                .unwrap_or(0.0),
-            rel_accom: xml::child(n, "RelativeAccom")
-                .map(xml::number)
-                .transpose()?
-                .unwrap_or(0.0),
+            noise: xml::opt_num(n, "VNoiseMax")?.unwrap_or(0.0),
+            rel_accom: xml::opt_num(n, "RelativeAccom")?.unwrap_or(0.0),
             element: element(n),
         };
         asm.add_rate_neuron(neuron, n)?;
@@ -340,9 +329,7 @@ fn read_stimulus(s: Node<'_, '_>, asm: &mut Assembly<'_>) -> Result<(), ImportEr
         end: xml::num(s, "EndTime")?,
     };
     let on = xml::num(s, "CurrentOn")?;
-    let timing = read_timing(current_kind, on, |n| {
-        xml::child(s, n).map(xml::number).transpose()
-    })?;
+    let timing = read_timing(current_kind, on, |n| xml::opt_num(s, n))?;
     let target_node = xml::child(s, "TargetNodeID").unwrap_or(s);
     asm.add_current_stimulus(
         s,

@@ -213,10 +213,7 @@ pub(crate) fn neuron(
     }
     if let Some(list) = xml::child(n, "NeuronTonicInputs") {
         for (k, input) in xml::children(list, "NeuronTonicInput").enumerate() {
-            let period = xml::child(input, "TonicInputPeriod")
-                .map(xml::number)
-                .transpose()?
-                .unwrap_or(0.0);
+            let period = xml::opt_num(input, "TonicInputPeriod")?.unwrap_or(0.0);
             if period > 0.0 {
                 report.push(
                     Disposition::Lost,

@@ -284,6 +284,11 @@ pub(crate) fn num(node: Node<'_, '_>, name: &str) -> Result<f64, ImportError> {
     number(req(node, name)?)
 }
 
+/// The number in child `name`, `None` when the child is absent.
+pub(crate) fn opt_num(node: Node<'_, '_>, name: &str) -> Result<Option<f64>, ImportError> {
+    child(node, name).map(number).transpose()
+}
+
 /// A `True`/`False` element.
 pub(crate) fn boolean(node: Node<'_, '_>) -> Result<bool, ImportError> {
     let t = own_text(node);
@@ -381,4 +386,9 @@ pub(crate) fn scaled_value(node: Node<'_, '_>) -> Result<f64, ImportError> {
 /// The ScaledNumber in child `name` (required).
 pub(crate) fn scaled(node: Node<'_, '_>, name: &str) -> Result<f64, ImportError> {
     scaled_value(req(node, name)?)
+}
+
+/// The ScaledNumber in child `name`, `None` when the child is absent.
+pub(crate) fn opt_scaled(node: Node<'_, '_>, name: &str) -> Result<Option<f64>, ImportError> {
+    child(node, name).map(scaled_value).transpose()
 }
